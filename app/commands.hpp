@@ -1,5 +1,6 @@
 #pragma once
 // The subcommands of the tumblerig CLI; each returns the process exit code (sequencer/exit_codes.hpp).
+#include <cstdint>
 #include <string>
 
 namespace tr::app {
@@ -9,6 +10,10 @@ struct Options {
   double jog_deg = 0;
   std::string junit;  // also write the verdicts as JUnit XML here
   bool quiet = false, write_offsets = false;
+  // limits: uniform in-spec parts per model, the false-reject rate the proposal is made at, the draw
+  int parts = 500;
+  double false_reject = 0.001;
+  uint64_t seed = 2026;
 };
 
 int cmd_run(const Options& o);
@@ -17,5 +22,6 @@ int cmd_analyze(const Options& o);
 int cmd_probe(const Options& o);
 int cmd_home(const Options& o);
 int cmd_jog(const Options& o);
+int cmd_limits(const Options& o);
 
 }  // namespace tr::app

@@ -2,6 +2,7 @@
 //   tumblerig run RECIPE [--rig RIG.json] [--out DIR]
 //   tumblerig validate RECIPE [--rig RIG.json]
 //   tumblerig analyze CAPTURE.csv --recipe RECIPE [--out DIR]
+//   tumblerig limits RECIPE [--parts N] [--false-reject A] [--seed S]
 //   tumblerig probe [--rig RIG] [--recipe RECIPE] | home --rig RIG | jog --rig RIG --axis NAME --deg D
 // Exit codes: sequencer/exit_codes.hpp.
 #include <CLI/CLI.hpp>
@@ -57,6 +58,13 @@ int main(int argc, char** argv) {
   jog->add_option("--axis", o.axis, "table or flip")->check(CLI::IsMember({"table", "flip"}));
   jog->add_option("--deg", o.jog_deg, "Relative move in degrees")->required();
 
+  auto* limits = app.add_subcommand(
+      "limits", "Propose the paper's checks' limits from a simulated population of in-spec parts (no rig)");
+  limits->add_option("recipe", o.recipe, "Recipe JSON")->required();
+  limits->add_option("--parts", o.parts, "Uniform in-spec parts per model (default 500)");
+  limits->add_option("--false-reject", o.false_reject, "False-reject rate the limits are proposed at (default 0.001)");
+  limits->add_option("--seed", o.seed, "Seed of the population (default 2026)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -72,5 +80,6 @@ int main(int argc, char** argv) {
   if (*probe) return tr::app::cmd_probe(o);
   if (*home) return tr::app::cmd_home(o);
   if (*jog) return tr::app::cmd_jog(o);
+  if (*limits) return tr::app::cmd_limits(o);
   return tr::sequencer::kExitInvalidInput;
 }
