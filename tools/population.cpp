@@ -1,6 +1,6 @@
 // What in-spec parts give on the simulated rig: draws parts over the whole datasheet tolerance
-// (sensors/datasheet_spec.cpp) and runs them through the real sequencer, 4 MPU-9250 + 4 LSM9DS1 at a
-// time on the default screening recipe, then prints per model the percentiles of every check's value.
+// (station/population.hpp, as `tumblerig limits` does) and runs them through the real sequencer on the
+// default screening recipe, then prints per model the percentiles of every check's value.
 // The paper's checks (g_norm_std, g_norm_corrected_std) have no datasheet limit of their own; this is
 // how the fixtures' limits were derived (README, "Limits of the paper's checks").
 //   tumblerig_population [RECIPE] [--parts N] [--corners] [--seed S]
@@ -19,23 +19,11 @@
 
 #include "config/recipe_parser.hpp"
 #include "config/rig_config_parser.hpp"
-#include "sensors/datasheet_spec.hpp"
-#include "sequencer/screening.hpp"
-#include "station/build_station.hpp"
+#include "station/population.hpp"
 
 using namespace tr;
 
 namespace {
-
-uint64_t splitmix(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-double uniform(uint64_t seed, uint64_t k) {  // [-1, 1)
-  return static_cast<double>(splitmix(seed * 0x100000001b3ULL + k) >> 11) * (2.0 / 9007199254740992.0) - 1.0;
-}
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return NAN;
@@ -62,71 +50,32 @@ int main(int argc, char** argv) {
   const auto recipe = config::load_recipe(recipe_path);
   const auto out = std::filesystem::temp_directory_path() / "tumblerig-population";
   std::filesystem::create_directories(out);
-  constexpr double mg = 9.80665e-3;
   if (corners) parts = 64;
+  // The recipe's models, `parts` of each, drawn by the same code as `tumblerig limits`.
+  std::vector<station::Part> population;
+  std::vector<config::ChipModel> models;
+  for (const auto& d : recipe.devices)
+    if (std::find(models.begin(), models.end(), d.model) == models.end()) models.push_back(d.model);
+  for (const auto m : models)
+    for (int i = 0; i < parts; ++i)
+      population.push_back(station::draw_in_spec(m, recipe.spec, seed, uint64_t(i), corners ? i : -1));
+  const auto res = station::screen_population(recipe, population, seed, out.string());
   // model -> check name (with segment) -> values; and failures per check
   std::map<std::string, std::map<std::string, std::vector<double>>> values;
   std::map<std::string, std::map<std::string, int>> failures;
   std::map<std::string, int> screened, passed;
-  int runs = 0, rig_errors = 0;
-  uint64_t draw = 0;
-  for (int done = 0; done < parts;) {
-    auto rig = config::default_sim_rig();
-    rig.sim.seed = seed + static_cast<uint64_t>(done);
-    rig.sim.devices_from_recipe = false;
-    rig.sim.devices.clear();
-    const int batch = std::min(4, parts - done);
-    std::map<config::ChipModel, int> in_batch;
-    for (const auto& dev : recipe.devices) {
-      const int idx = done + in_batch[dev.model]++;  // the part's number among its model's
-      if (idx >= done + batch) continue;
-      config::SimDeviceConfig d;
-      d.bus = dev.bus;
-      d.address = dev.address;
-      d.model = dev.model;
-      const auto& ds = sensors::datasheet_spec(dev.model);
-      for (int k = 0; k < 3; ++k) {
-        double ub, us;
-        if (corners) {  // 99 % of the tolerance: in spec, whatever the fit's last digit
-          ub = ((idx >> (3 + k)) & 1 ? 1 : -1) * 0.99;
-          us = ((idx >> k) & 1 ? 1 : -1) * 0.99;  // the scale pattern varies within a run's 4 parts
-        } else {
-          ub = uniform(seed, draw++);
-          us = uniform(seed, draw++);
-        }
-        d.bias_mps2[k] = ub * ds.bias_tol_mg.value[k] * mg;
-        d.scale_factor[k] = 1 + us * ds.sensitivity_tol_pct.value[k] / 100;
-        d.misalignment_deg[k] = 0.2 * uniform(seed, draw++);
-      }
-      rig.sim.devices.push_back(d);
+  for (const auto& sp : res.parts) {
+    const auto& d = sp.record;
+    const std::string model = config::to_string(d.spec.model);
+    ++screened[model];
+    passed[model] += d.outcome == sequencer::Outcome::pass;
+    for (const auto& c : d.checks) {
+      const std::string key = c.segment.empty() || c.segment == "all" ? c.name : c.name + "[" + c.segment + "]";
+      values[model][key].push_back(c.value);
+      failures[model][key] += !c.passed;
     }
-    auto r = recipe;
-    r.devices.erase(std::remove_if(r.devices.begin(), r.devices.end(),
-                                   [&](const config::DeviceSpec& s) {
-                                     return std::none_of(rig.sim.devices.begin(), rig.sim.devices.end(), [&](const auto& d) {
-                                       return d.bus == s.bus && d.address == s.address;
-                                     });
-                                   }),
-                    r.devices.end());
-    sequencer::RunOptions opt;
-    opt.out_dir = out.string();
-    opt.progress = false;
-    auto st = station::build_station(rig, r);
-    const auto rep = sequencer::run_screening(r, st, opt);
-    ++runs;
-    rig_errors += rep.rig_check && !rep.rig_check->passed;
-    for (const auto& d : rep.devices) {
-      const std::string model = config::to_string(d.spec.model);
-      ++screened[model];
-      passed[model] += d.outcome == sequencer::Outcome::pass;
-      for (const auto& c : d.checks) {
-        const std::string key = c.segment.empty() || c.segment == "all" ? c.name : c.name + "[" + c.segment + "]";
-        values[model][key].push_back(c.value);
-        failures[model][key] += !c.passed;
-      }
-    }
-    done += batch;
   }
+  const int runs = res.runs, rig_errors = res.rig_errors;
   std::printf("recipe %s, %s, seed %llu\n", recipe.name.c_str(),
               corners ? "corners of the tolerance box (bias and scale at 99 % of ±tol, every sign)"
                       : "uniform over the tolerance",
