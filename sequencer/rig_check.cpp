@@ -34,14 +34,31 @@ Eigen::Vector3d calibrated(const DeviceRecord& d, const Eigen::Vector3d& m) {
   return m - d.analysis.offsets_mps2;
 }
 
+// A DUT measures the table's angle only if its own readings are trustworthy: its calibration
+// fitted and left |g| flat to within this (≈ 0.3° of angle at 1 g). A bad part (an axis stuck or
+// clipping, a gross cross-axis error) fits badly or not at all; it is judged on its own checks and
+// must not move the fixture's verdict on the table. A missed step does not raise a DUT's residual
+// (the fit is orientation-free), so this never hides a rig fault.
+constexpr double kMaxVoterResidualMps2 = 0.05;
+
+bool trusted(const DeviceRecord& d) {
+  return d.calibration && d.calibration->fit.fitted && d.calibration->fit.residual_std_mps2 <= kMaxVoterResidualMps2;
+}
+
 }  // namespace
 
 std::optional<RigCheckRecord> check_table_angles(const std::vector<DeviceRecord>& devices, double limit_deg) {
   // errors[(segment index, stop index)] -> one value per DUT
   std::map<std::pair<size_t, size_t>, std::vector<double>> errors;
   std::map<std::pair<size_t, size_t>, std::pair<config::SweepAxis, double>> names;
+  // With a schedule no DUT can be calibrated on (one sweep plane), every analysed DUT measures
+  // with its eq. 2 offsets; otherwise only the trusted ones do.
+  const bool any_fit = std::any_of(devices.begin(), devices.end(), [](const DeviceRecord& d) {
+    return d.calibration && d.calibration->fit.fitted;
+  });
   for (const auto& d : devices) {
     if (!d.analysed || d.outcome == Outcome::error) continue;
+    if (any_fit && !trusted(d)) continue;
     for (size_t s = 0; s < d.analysis.segments.size(); ++s) {
       const auto& seg = d.analysis.segments[s];
       const int k2 = seg.axis == config::SweepAxis::Z ? 1 : 2;  // the other axis of the sweep plane

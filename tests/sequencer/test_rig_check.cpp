@@ -94,3 +94,31 @@ TEST(RigCheckFn, OneLooseStopAnywhereIsCaught) {
   EXPECT_FALSE(rc2->passed);
   EXPECT_NEAR(rc2->max_abs_error_deg, 1.2, 1e-6);
 }
+
+// A bad part on the fixture (here: an axis stuck, so its readings say nothing about the angle and its
+// fit leaves a large residual) is judged on its own checks; it must not outvote the good DUTs on the
+// table. Three of five such DUTs would move the median by degrees if they voted.
+TEST(RigCheckFn, DutsWhoseFitLeavesALargeResidualDoNotVote) {
+  const auto none = [](size_t, size_t) { return 0.0; };
+  std::vector<DeviceRecord> ds;
+  for (int i = 0; i < 2; ++i) ds.push_back(dut({1.01, 0.99, 1.0}, {0.1, 0.0, -0.1}, 0.2 * i, none));
+  for (int i = 0; i < 3; ++i) {
+    auto bad = dut({1, 1, 1}, {0, 0, 0}, 0, none);
+    for (auto& seg : bad.analysis.segments)
+      for (auto& st : seg.stops) st.mean_mps2[0] = 4.0;  // x stuck: atan2 then reads nonsense
+    bad.calibration->fit.residual_std_mps2 = 2.5;
+    bad.outcome = Outcome::fail;
+    ds.push_back(bad);
+  }
+  auto rc = check_table_angles(ds);
+  ASSERT_TRUE(rc);
+  EXPECT_LT(rc->max_abs_error_deg, 1e-9);
+  EXPECT_TRUE(rc->passed);
+  EXPECT_EQ(rc->stops.front().duts, 2u);
+  // The same DUTs counted as trusted would fake a table error far beyond the 1° limit.
+  for (auto& d : ds) d.calibration->fit.residual_std_mps2 = 0;
+  rc = check_table_angles(ds);
+  ASSERT_TRUE(rc);
+  EXPECT_GT(rc->max_abs_error_deg, 5.0);
+  EXPECT_FALSE(rc->passed);
+}
