@@ -3,6 +3,12 @@
 
 namespace tr::config {
 
+std::string to_string(GravitySource g) {
+  for (const auto& s : spellings(g))
+    if (s.value == g) return s.text;
+  return "?";
+}
+
 std::string to_string(ChipModel m) {
   for (const auto& s : spellings(m))
     if (s.value == m) return s.text;

@@ -98,11 +98,27 @@ struct OffsetStop {
   double angle_deg = 0;
 };
 
+// Where the rig stands, for local gravity from the WGS84 normal-gravity formula (config/gravity.hpp).
+struct Site {
+  double latitude_deg = 0;
+  double height_m = 0;  // above the WGS84 ellipsoid
+};
+
+// Where the analysis's g_local came from.
+enum class GravitySource { recipe, somigliana };
+inline constexpr Spelling<GravitySource> kGravitySourceSpellings[] = {{GravitySource::recipe, "recipe"},
+                                                                      {GravitySource::somigliana, "somigliana"}};
+constexpr std::span<const Spelling<GravitySource>> spellings(GravitySource) { return kGravitySourceSpellings; }
+std::string to_string(GravitySource s);  // "recipe" | "somigliana"
+
 struct Recipe {
   std::string source;  // file path (or "<built-in>") for messages
   std::string name;
   std::vector<DeviceSpec> devices;
-  double gravity_mps2 = 9.80665;  // local g used by eq. 2
+  double gravity_mps2 = 9.80665;  // local g used by eq. 2: the recipe's, or computed from `site`
+  double gravity_u_mps2 = 0;      // its standard uncertainty (recipe: as given, default 0 = exact)
+  GravitySource gravity_source = GravitySource::recipe;
+  std::optional<Site> site;
   std::vector<Segment> segments;
   CaptureSpec capture;
   Limits limits;

@@ -214,6 +214,22 @@ const Table& offset_stops_table() {
   return t;
 }
 
+const Table& site_table() {
+  static const Table t{
+      "site", "Where the rig stands (for local gravity).",
+      {
+          field(&Site::latitude_deg, {.key = "latitude_deg", .unit = "deg", .range = Range::closed(-90, 90),
+                                     .required = true, .description = "Geodetic latitude, north positive."}),
+          field(&Site::height_m, {.key = "height_m", .unit = "m", .range = Range::closed(-500, 9000),
+                                 .required = true,
+                                 .description = "Height above the WGS84 ellipsoid. A height above sea level differs by "
+                                                "the geoid (30..50 m in Europe, within ±100 m anywhere): 1 m is "
+                                                "3·10⁻⁶ m/s²."}),
+      },
+      defaults_from<Site>()};
+  return t;
+}
+
 const Table& recipe_table() {
   static const Table t{
       "recipe",
@@ -232,11 +248,21 @@ const Table& recipe_table() {
           {.key = "devices", .type = Type::array, .expected = "an array of devices", .required = true,
            .description = "The devices under test (DUTs) on the fixture.", .table = &device_table(), .min_items = 1},
           field(&Recipe::gravity_mps2,
-               {.key = "gravity_mps2", .unit = "m/s²", .range = Range::closed(9.7, 9.9), .required = true,
+               {.key = "gravity_mps2", .unit = "m/s²", .range = Range::closed(9.7, 9.9),
+                .default_text = "from site",
                 // Local gravity lies within 9.76..9.84 m/s² everywhere people build test rigs (equator to
                 // pole, sea level to high plateaus), so a value outside 9.7..9.9 is a typo (98.123, 9.18123).
                 .description = "Local g used by eq. 2 (9.8123 for Warsaw); outside 9.7..9.9 it is a typo, not "
-                               "a place."}),
+                               "a place. Exactly one of gravity_mps2 and site is required."}),
+          field(&Recipe::gravity_u_mps2,
+               {.key = "gravity_u_mps2", .unit = "m/s²", .range = Range::closed(0, 0.01),
+                .description = "Standard uncertainty of gravity_mps2 (a gravimeter survey's, say); 0 takes it as "
+                               "exact. Only with gravity_mps2."}),
+          {.key = "site", .type = Type::object, .default_text = "none",
+           .description = "Where the rig stands, instead of gravity_mps2: g_local then comes from the WGS84 "
+                          "normal-gravity (Somigliana) formula with the height correction, u 3·10⁻⁴ m/s² (the "
+                          "local anomaly it leaves out).",
+           .table = &site_table()},
           {.key = "segments", .type = Type::array, .expected = "an array of segments", .required = true,
            .description = "Sweeps in run order, each naming the DUT axis along the rotation axis.",
            .table = &segment_table(), .min_items = 1, .max_items = spellings(SweepAxis{}).size()},
@@ -262,7 +288,7 @@ const Table& recipe_table() {
 std::vector<const Table*> recipe_tables() {
   return {&recipe_table(), &device_table(), &segment_table(), &capture_table(), &limits_table(),
           &spec_table(), &spec_mpu9250_table(),
-          &spec_lsm9ds1_table(), &offset_stops_table(), &offset_stop_table()};
+          &spec_lsm9ds1_table(), &offset_stops_table(), &offset_stop_table(), &site_table()};
 }
 
 }  // namespace tr::config

@@ -14,6 +14,7 @@ const Table& spec_table();         // spec: method, noise_k, per-model overrides
 const Table& spec_mpu9250_table(); // spec.mpu9250
 const Table& spec_lsm9ds1_table(); // spec.lsm9ds1
 const Table& offset_stops_table(); // offset_stops: x, y, z
+const Table& site_table();         // site: latitude_deg, height_m
 const Table& offset_stop_table();  // offset_stops.x and its siblings
 
 // Every recipe table, in the order the README lists them.

@@ -1,8 +1,10 @@
 #include "config/recipe_parser.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
+#include "config/gravity.hpp"
 #include "config/json_reader.hpp"
 #include "config/recipe_fields.hpp"
 
@@ -132,12 +134,37 @@ Recipe parse_recipe(const json& j, const std::string& source) {
   recipe.name = std::filesystem::path(source).stem().string();
   ObjectReader top(j, "", issues, recipe_table().keys());
   if (!top.is_object()) issues.throw_if_any();
+  // g_local: exactly one of the recipe's own figure and the site's normal gravity, so gravity_mps2 is
+  // required only without a site (reported in table order like any required key).
+  const bool has_site = j.is_object() && j.contains("site");
+  const Field& gravity_field = *std::find_if(recipe_table().fields.begin(), recipe_table().fields.end(),
+                                             [](const Field& f) { return f.key == "gravity_mps2"; });
   read_fields(top, recipe_table(), &recipe,
-              {{"devices", [&](const json& v, const std::string& p) { recipe.devices = parse_devices(v, p, issues); }},
+              {{"gravity_mps2",
+                [&](const json& v, const std::string& p) {
+                  if (auto g = read_value(v, p, issues, gravity_field)) recipe.gravity_mps2 = g->get<double>();
+                },
+                has_site ? Need::optional : Need::required},
+               {"devices", [&](const json& v, const std::string& p) { recipe.devices = parse_devices(v, p, issues); }},
                {"segments",
                 [&](const json& v, const std::string& p) { recipe.segments = parse_segments(v, p, issues); }},
                {"offset_stops",
-                [&](const json& v, const std::string& p) { parse_offset_stops(v, p, issues, recipe); }}});
+                [&](const json& v, const std::string& p) { parse_offset_stops(v, p, issues, recipe); }},
+               {"site", [&](const json& v, const std::string& p) {
+                  ObjectReader s(v, p, issues, site_table().keys());
+                  if (!s.is_object()) return;
+                  Site site;
+                  if (read_fields(s, site_table(), &site).empty()) recipe.site = site;
+                }}});
+  if (has_site && j.contains("gravity_mps2"))
+    issues.add("/site", "expected either gravity_mps2 or site, found both (which g would eq. 2 use?)");
+  if (has_site && j.contains("gravity_u_mps2"))
+    issues.add("/gravity_u_mps2", "expected no gravity_u_mps2 with site (the normal-gravity formula's u is its own)");
+  if (recipe.site) {
+    recipe.gravity_mps2 = somigliana_gravity_mps2(recipe.site->latitude_deg, recipe.site->height_m);
+    recipe.gravity_u_mps2 = kNormalGravityUMps2;
+    recipe.gravity_source = GravitySource::somigliana;
+  }
   issues.throw_if_any();
   return recipe;
 }

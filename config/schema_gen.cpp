@@ -145,6 +145,11 @@ ojson recipe_schema() {
   Generator g;
   ojson s = document("recipe.schema.json", "tumblerig test recipe", recipe_table());
   s.update(g.object(recipe_table()));
+  // g_local: exactly one of the recipe's own figure and a site to compute it from (the parser says so too).
+  s["oneOf"] = ojson::parse(R"([
+    {"required": ["gravity_mps2"], "not": {"required": ["site"]}},
+    {"required": ["site"], "not": {"anyOf": [{"required": ["gravity_mps2"]}, {"required": ["gravity_u_mps2"]}]}}
+  ])");
   s["$defs"] = g.defs;
   return s;
 }

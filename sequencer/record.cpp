@@ -22,6 +22,7 @@ RunRecord new_record(const config::Recipe& recipe, std::string rig_kind, std::st
   RunRecord r;
   r.recipe_name = recipe.name;
   r.recipe_file = recipe.source;
+  r.gravity = {recipe.gravity_mps2, recipe.gravity_source, recipe.gravity_u_mps2, recipe.site};
   r.rig_kind = std::move(rig_kind);
   r.station = std::move(station);
   return r;

@@ -131,10 +131,19 @@ struct MotionRecord {
   std::optional<AxisMotion> flip;
 };
 
+// The g_local every analysis of the run used, where it came from and its standard uncertainty.
+struct GravityRecord {
+  double value_mps2 = 0;
+  config::GravitySource source = config::GravitySource::recipe;
+  double u_mps2 = 0;
+  std::optional<config::Site> site;  // with source somigliana
+};
+
 struct RunRecord {
   std::string recipe_name, recipe_file;
   std::string rig_kind, station;
   std::optional<uint64_t> seed;
+  GravityRecord gravity;
   Outcome outcome = Outcome::error;
   std::string error;
   double rig_s = 0, wall_s = 0;

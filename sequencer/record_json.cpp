@@ -249,6 +249,11 @@ json to_json(const RunRecord& r) {
   j["recipe_file"] = r.recipe_file;
   j["rig"] = {{"kind", r.rig_kind}, {"station", r.station}};
   if (r.seed) j["rig"]["seed"] = *r.seed;
+  j["gravity"] = {{"value_mps2", r.gravity.value_mps2},
+                  {"source", config::to_string(r.gravity.source)},
+                  {"u_mps2", r.gravity.u_mps2}};
+  if (r.gravity.site)
+    j["gravity"]["site"] = {{"latitude_deg", r.gravity.site->latitude_deg}, {"height_m", r.gravity.site->height_m}};
   j["outcome"] = to_string(r.outcome);
   if (!r.error.empty()) j["error"] = r.error;
   j["timing"] = {{"rig_s", r.rig_s}, {"wall_s", r.wall_s}};

@@ -124,6 +124,9 @@ CANNOT_EXPRESS = {
     "recipe_duplicate_id.json", "recipe_duplicate_address.json", "recipe_offset_stop_not_in_schedule.json",
     "recipe_duplicate_axis.json", "recipe_duplicate_stop.json", "rig_duplicate_device.json", "rig_step_rate.json",
 }
+# Rules across keys (exactly one of gravity_mps2 and site) that a schema states at the document's
+# root (oneOf), while the parser names the key: the schema must reject them there.
+AT_ROOT = {"recipe_gravity_and_site.json"}
 
 
 def no_duplicate_keys(pairs):
@@ -222,6 +225,10 @@ def check_config():
             fail(f"{name}: schema accepts what the parser rejects")
             continue
         places = set().union(*(pointers(e) for e in errs))
+        if name in AT_ROOT:
+            if "" not in places:
+                fail(f"{name}: schema has no issue at the root (it has {sorted(places)})")
+            continue
         for p in ptrs:
             if p not in places:
                 fail(f"{name}: schema has no issue at {p} (it has {sorted(places)})")

@@ -31,6 +31,8 @@ const std::vector<Example>& examples() {
         {"/capture/samples", "required key missing; expected an integer ≥ 2 and ≤ 100000"}}},
       {"recipe_samples_range.json", {{"/capture/samples", "expected an integer ≥ 2 and ≤ 100000, found 1"}}},
       {"recipe_gravity_typo.json", {{"/gravity_mps2", "expected a number ≥ 9.7 and ≤ 9.9, found 98.123"}}},
+      {"recipe_gravity_and_site.json",
+       {{"/site", "expected either gravity_mps2 or site, found both (which g would eq. 2 use?)"}}},
       {"recipe_angle_range.json", {{"/segments/1/angles_deg/3", "expected a number ≥ -720 and ≤ 720, found 800"}}},
       {"recipe_no_segments.json", {{"/segments", "expected a non-empty array of segments, found an empty array"}}},
       {"recipe_one_stop.json",

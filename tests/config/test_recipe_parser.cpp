@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "config/gravity.hpp"
 #include "config/recipe_parser.hpp"
 #include "test_helpers.hpp"
 
@@ -184,6 +185,7 @@ TEST(RecipeParser, UnknownKeysAtEveryLevelWithDidYouMean) {
   auto issues = issues_of([&] { parse_recipe(j, "r.json"); });
   EXPECT_EQ(issues, (std::vector<PointerMessage>{
                         {"/colour", "unknown key; expected one of \"$schema\", \"name\", \"devices\", \"gravity_mps2\", "
+        "\"gravity_u_mps2\", \"site\", "
                                     "\"segments\", \"capture\", \"limits\", \"spec\" or \"offset_stops\""},
                         {"/gravity", "unknown key; did you mean \"gravity_mps2\"?"},
                         {"/segments/0/axs", "unknown key; did you mean \"axis\"?"},
@@ -342,4 +344,73 @@ TEST(RecipeParser, SpecMistakesAreNamed) {
     short_vec |= ptr == "/spec/mpu9250/bias_tol_mg";
   }
   EXPECT_TRUE(misspelt && short_vec) << issues[0].first << ": " << issues[0].second << " / " << issues[1].first;
+}
+
+// Local gravity from the site: WGS84 normal gravity with the height correction.
+TEST(RecipeGravity, WarsawFromItsSite) {
+  json j = small_recipe();
+  j.erase("gravity_mps2");
+  j["site"] = {{"latitude_deg", 52.23}, {"height_m", 110}};
+  const Recipe r = parse_recipe(j, "warsaw.json");
+  EXPECT_NEAR(r.gravity_mps2, 9.8123, 0.0002);
+  EXPECT_EQ(r.gravity_source, GravitySource::somigliana);
+  EXPECT_DOUBLE_EQ(r.gravity_u_mps2, 3e-4);
+  ASSERT_TRUE(r.site);
+  EXPECT_DOUBLE_EQ(r.site->latitude_deg, 52.23);
+}
+
+TEST(RecipeGravity, NormalGravityAtReferencePoints) {
+  // TR8350.2: γe = 9.7803253359 at the equator, γp = 9.8321849378 at the poles; the free-air gradient
+  // near the ground is ≈ 3.086e-6 s⁻² at mid latitudes.
+  EXPECT_NEAR(somigliana_gravity_mps2(0, 0), 9.7803253359, 1e-9);
+  EXPECT_NEAR(somigliana_gravity_mps2(90, 0), 9.8321849378, 1e-9);
+  EXPECT_NEAR(somigliana_gravity_mps2(-90, 0), 9.8321849378, 1e-9);
+  EXPECT_NEAR((somigliana_gravity_mps2(45, 0) - somigliana_gravity_mps2(45, 1000)) / 1000, 3.086e-6, 0.003e-6);
+}
+
+TEST(RecipeGravity, RecipeFigureWithItsUncertainty) {
+  json j = small_recipe();
+  j["gravity_u_mps2"] = 2e-5;
+  const Recipe r = parse_recipe(j, "g.json");
+  EXPECT_DOUBLE_EQ(r.gravity_mps2, 9.8123);
+  EXPECT_EQ(r.gravity_source, GravitySource::recipe);
+  EXPECT_DOUBLE_EQ(r.gravity_u_mps2, 2e-5);
+  EXPECT_FALSE(r.site);
+}
+
+TEST(RecipeGravity, ExactlyOneOfGravityAndSite) {
+  auto issues_of = [](const json& j) {
+    try {
+      parse_recipe(j, "g.json");
+    } catch (const ConfigError& e) {
+      return e.issues();
+    }
+    return std::vector<ConfigIssue>{};
+  };
+  json both = small_recipe();
+  both["site"] = {{"latitude_deg", 52.23}, {"height_m", 110}};
+  auto is = issues_of(both);
+  ASSERT_EQ(is.size(), 1u);
+  EXPECT_EQ(is[0].pointer, "/site");
+  EXPECT_NE(is[0].message.find("either gravity_mps2 or site"), std::string::npos) << is[0].message;
+
+  json neither = small_recipe();
+  neither.erase("gravity_mps2");
+  is = issues_of(neither);
+  ASSERT_EQ(is.size(), 1u);
+  EXPECT_EQ(is[0].pointer, "/gravity_mps2");
+  EXPECT_NE(is[0].message.find("required key missing"), std::string::npos);
+
+  json u_with_site = neither;
+  u_with_site["site"] = {{"latitude_deg", 52.23}, {"height_m", 110}};
+  u_with_site["gravity_u_mps2"] = 1e-5;
+  is = issues_of(u_with_site);
+  ASSERT_EQ(is.size(), 1u);
+  EXPECT_EQ(is[0].pointer, "/gravity_u_mps2");
+
+  json bad_lat = neither;
+  bad_lat["site"] = {{"latitude_deg", 91}, {"height_m", 110}};
+  is = issues_of(bad_lat);
+  ASSERT_EQ(is.size(), 1u);
+  EXPECT_EQ(is[0].pointer, "/site/latitude_deg");
 }

@@ -16,7 +16,10 @@ json load_schema(const std::string& name) { return load_json_file(source_path("c
 
 TEST(Schemas, RecipeSchemaPinsTheContractKeys) {
   const json s = load_schema("recipe.schema.json");
-  EXPECT_EQ(s.at("required"), json({"devices", "gravity_mps2", "segments", "capture", "limits"}));
+  EXPECT_EQ(s.at("required"), json({"devices", "segments", "capture", "limits"}));
+  // and exactly one of gravity_mps2 (the recipe's g) and site (normal gravity computed from it)
+  EXPECT_EQ(s.at("oneOf").at(0).at("required"), json({"gravity_mps2"}));
+  EXPECT_EQ(s.at("oneOf").at(1).at("required"), json({"site"}));
   EXPECT_EQ(s.at("$defs").at("capture").at("required"), json({"samples", "rate_hz"}));
   EXPECT_EQ(s.at("$defs").at("limits").at("required"), json({"g_norm_std_max_mps2", "g_norm_corrected_std_max_mps2"}));
   EXPECT_EQ(s.at("$defs").at("device").at("required"), json({"id", "model", "bus", "address"}));
