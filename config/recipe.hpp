@@ -58,7 +58,11 @@ struct CaptureSpec {
   double rate_hz = 100.0;
   double range_g = 2.0;                  // full scale: 2, 4, 8 or 16
   std::optional<double> bandwidth_hz;    // accelerometer low-pass; default: the chip's nearest to rate/2
-  double settle_s = 0.5;                 // wait after each move before capturing
+  double settle_s = 0;                   // blind wait after each move, before the stillness gate
+  // The stillness gate (sequencer/stillness.hpp): windows of this length compared until the fixture
+  // reads still; 0 = no gate (settle_s alone). A table not still after still_timeout_s is a rig fault.
+  double still_window_s = 0.1;
+  double still_timeout_s = 10;
 };
 
 struct Limits {

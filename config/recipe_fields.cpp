@@ -74,7 +74,16 @@ const Table& capture_table() {
                 .default_text = "the chip's filter nearest to rate_hz/2",
                 .description = "Accelerometer low-pass bandwidth."}),
           field(&CaptureSpec::settle_s, {.key = "settle_s", .unit = "s", .range = Range::closed(0, 60),
-                                        .description = "Wait after each move before capturing."}),
+                                        .description = "Blind wait after each move, before the stillness gate."}),
+          field(&CaptureSpec::still_window_s,
+               {.key = "still_window_s", .unit = "s", .range = Range::closed(0, 5),
+                .description = "Stillness gate: after settle_s, windows of this length are read from every DUT "
+                               "until at least half of them read still (window mean steady within its noise, "
+                               "std consistent with the datasheet noise); 0 = no gate. Those samples are not "
+                               "captured."}),
+          field(&CaptureSpec::still_timeout_s,
+               {.key = "still_timeout_s", .unit = "s", .range = Range::above_upto(0, 600),
+                .description = "A fixture not still this long after settle_s is a rig fault (run ERROR)."}),
           field(&CaptureSpec::mode, {.key = "mode", .type = Type::choice,
                                     .description = "\"fifo\": the chip's FIFO drained in batches, so no sample is "
                                                    "lost whatever the scheduler does and an overflow is a device "

@@ -20,6 +20,9 @@ struct StopResult {
   int samples = 0;
   double g_norm_mps2 = 0;            // eq. 1 on the means
   double g_norm_corrected_mps2 = 0;  // eq. 3, filled by analyse_device()
+  // Time from the end of the move to the start of the capture (blind settle + stillness gate); none
+  // when analysed from a recorded capture.
+  std::optional<double> settle_s;
 };
 
 struct MeanStd {

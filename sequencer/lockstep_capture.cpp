@@ -70,10 +70,11 @@ void capture_fifo(hal::Clock& clock, std::vector<Slot>& slots, int samples, cons
       slots[i].done = true;
     }
   }
-  // Drain each FIFO when it is about half full: far from overflow, few transfers.
+  // Drain each FIFO when it is about half full: far from overflow, few transfers; a short capture
+  // (the stillness gate's windows) as soon as it can be complete.
   for (auto& s : slots) {
     const auto cap = static_cast<int64_t>(s.dut->fifo_capacity_samples());
-    s.due = clock.now() + s.period * std::max<int64_t>(1, cap / 2);
+    s.due = clock.now() + s.period * std::clamp<int64_t>(samples, 1, std::max<int64_t>(1, cap / 2));
   }
   while (Slot* next = next_due(clock, slots, abort)) {
     Slot& s = *next;

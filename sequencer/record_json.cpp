@@ -154,13 +154,15 @@ json offset_source_json(const OffsetSource& s) {
 
 json segment_json(const SegmentResult& seg) {
   json stops = json::array();
-  for (const auto& st : seg.stops)
+  for (const auto& st : seg.stops) {
     stops.push_back({{"angle_deg", st.angle_deg},
                      {"mean_mps2", vec3(st.mean_mps2)},
                      {"std_mps2", vec3(st.std_mps2)},
                      {"g_norm_mps2", st.g_norm_mps2},
                      {"g_norm_corrected_mps2", st.g_norm_corrected_mps2},
                      {"samples", st.samples}});
+    if (st.settle_s) stops.back()["settle_s"] = *st.settle_s;
+  }
   return {{"axis", axis_name(seg.axis)},
           {"stops", std::move(stops)},
           {"g_norm", mean_std_json(seg.g_norm)},

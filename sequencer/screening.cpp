@@ -12,6 +12,7 @@
 #include "sequencer/offset_registers.hpp"
 #include "sequencer/progress.hpp"
 #include "sequencer/report.hpp"
+#include "sequencer/stillness.hpp"
 
 namespace tr::sequencer {
 
@@ -164,8 +165,10 @@ class Screening {
         if (aborting()) throw Aborted();
         const double angle = seg.angles_deg[k];
         moves_.push_back({seg.axis, angle, st_.table->move_to(angle)});
+        const hal::Nanos arrived = st_.clock->now();
         settle(*st_.clock, recipe_.capture.settle_s, opt_.abort);
-        capture_at(seg.axis, angle);
+        wait_for_stillness();
+        capture_at(seg.axis, angle, hal::to_seconds(st_.clock->now() - arrived));
         ++done;
         // Rig-time ETA: the stops left at the pace of the stops so far (moves, settling, capture).
         const double elapsed_s = hal::to_seconds(st_.clock->now() - t_first_stop);
@@ -176,8 +179,27 @@ class Screening {
     }
   }
 
+  // The stillness gate (sequencer/stillness.hpp) over the active DUTs; NotStill ends the run ERROR.
+  void wait_for_stillness() {
+    if (recipe_.capture.still_window_s <= 0) return;
+    std::vector<sensors::Accelerometer*> drivers;
+    std::vector<NoiseModel> models;
+    for (auto& d : duts_) {
+      if (!d.active) continue;
+      // The DUT's noise at rest: its sample std at the last stop it captured (none before the first).
+      Eigen::Vector3d rest = Eigen::Vector3d::Zero();
+      for (const auto& seg : d.segments)
+        if (!seg.stops.empty()) rest = seg.stops.back().std_mps2;
+      drivers.push_back(d.driver);
+      models.push_back(first_order_noise(rest, d.record.bandwidth_hz, d.record.odr_hz,
+                                         d.record.range_g * 9.80665 / 32768.0));
+    }
+    wait_until_still(*st_.clock, drivers, models, recipe_.capture.rate_hz,
+                     {recipe_.capture.still_window_s, recipe_.capture.still_timeout_s}, mode_, opt_.abort);
+  }
+
   // One stop: every active DUT in lockstep; its samples go to the sinks, its summary to its segment.
-  void capture_at(config::SweepAxis axis, double angle) {
+  void capture_at(config::SweepAxis axis, double angle, double settled_s) {
     std::vector<sensors::Accelerometer*> drivers;
     std::vector<DutState*> who;
     for (auto& d : duts_)
@@ -199,6 +221,7 @@ class Screening {
                      got[i].skipped, angle);
       }
       d.segments.back().stops.push_back(summarise_stop(angle, got[i].a_mps2));
+      d.segments.back().stops.back().settle_s = settled_s;
     }
     sinks_.stop_done();
   }

@@ -81,7 +81,9 @@ TEST(RecipeParser, DefaultsAreFilled) {
   EXPECT_EQ(r.source, "dir/small.json");
   EXPECT_DOUBLE_EQ(r.capture.range_g, 2);
   EXPECT_FALSE(r.capture.bandwidth_hz.has_value());
-  EXPECT_DOUBLE_EQ(r.capture.settle_s, 0.5);
+  EXPECT_DOUBLE_EQ(r.capture.settle_s, 0.0);  // the stillness gate decides
+  EXPECT_DOUBLE_EQ(r.capture.still_window_s, 0.1);
+  EXPECT_DOUBLE_EQ(r.capture.still_timeout_s, 10.0);
   EXPECT_FALSE(r.limits.g_norm_corrected_mean_tol_mps2.has_value());
   EXPECT_FALSE(r.limits.offset_abs_max_mps2.has_value());
   for (const auto& s : r.offset_stops) EXPECT_FALSE(s.has_value());
