@@ -88,7 +88,8 @@ struct SpecConfig {
   // A part fails noise_density_* above noise_k × the specified (typical) density.
   double noise_k = 2.0;
   // Run the chip's built-in self-test before the sweep and judge self_test_x|y|z (the driver's window).
-  bool self_test = false;
+  // On by default (issue 8: the probe's self-test runs as part of every screening).
+  bool self_test = true;
   SpecOverride mpu9250, lsm9ds1;
 };
 

@@ -50,6 +50,17 @@ inline constexpr Spelling<Changeover> kChangeoverSpellings[] = {{Changeover::rem
                                                                 {Changeover::flip_axis, "flip_axis"}};
 constexpr std::span<const Spelling<Changeover>> spellings(Changeover) { return kChangeoverSpellings; }
 
+// Defects a simulated part can have, so a screening can be shown to catch each by the check named
+// after it (stuck_<axis>, saturation_<axis>, self_test_<axis>; an intermittent NACK makes the DUT ERROR).
+struct StuckAxisFault { int axis = 0; double value_mps2 = 0; };      // axis 0..2 = x,y,z
+struct SaturationFault { int axis = 0; double level_mps2 = 0; };
+struct SimFaults {
+  std::optional<StuckAxisFault> stuck;        // the axis reads this constant, no noise, ignores force
+  std::optional<SaturationFault> saturation;  // the axis's analogue output clips at ±level_mps2 (after noise, before quantisation)
+  double self_test_gain = 1.0;                // multiplies the chip's self-test response (1 = typical part)
+  double nack_rate = 0.0;                     // probability that an I2C transaction to this chip is NACKed
+};
+
 struct SimDeviceConfig {
   std::string bus;
   uint8_t address = 0;
@@ -60,6 +71,7 @@ struct SimDeviceConfig {
   std::optional<double> noise_ug_per_rthz;          // default: datasheet
   bool absent = false;                              // simulate a missing chip (NACK)
   std::optional<uint8_t> who_am_i;                  // simulate a wrong chip
+  SimFaults faults;
 };
 
 struct SimWorldConfig {

@@ -11,6 +11,27 @@ namespace {
 const Range kSpeedRange = Range::above_upto(0, 3600);
 const std::string kLineExpected =
     "a GPIO line {\"chip\": \"gpiochip0\", \"offset\": 17} or {\"chip\": ..., \"name\": ...}";
+
+// The axis of a fault: "x", "y" or "z", stored as 0..2.
+template <class T>
+Field axis_field(int T::*m, std::string description) {
+  Field f{.key = "axis", .type = Type::choice, .choices = {"x", "y", "z"}, .required = true,
+          .description = std::move(description)};
+  f.assign = [m](void* obj, const nlohmann::json& v) {
+    const std::string& a = v.get_ref<const std::string&>();
+    static_cast<T*>(obj)->*m = a == "x" ? 0 : a == "y" ? 1 : 2;
+  };
+  f.get = [](const void*) { return nlohmann::json(); };  // required: no default to show
+  return f;
+}
+
+// An optional nested object read into std::optional<M> `member` of T: present in the file = engaged.
+template <class T, class M>
+Field optional_object_field(std::optional<M> T::*m, Field f) {
+  f.type = Type::object;
+  f.member = [m](void* obj) -> void* { return &(static_cast<T*>(obj)->*m).emplace(); };
+  return f;
+}
 }  // namespace
 
 const Table& line_table() {
@@ -96,6 +117,59 @@ const Table& axis_table() {
   return t;
 }
 
+const Table& stuck_fault_table() {
+  using S = StuckAxisFault;
+  static const Table t{
+      "stuck_fault", "Fault: one axis reads a constant, without noise, whatever the force (a stuck proof mass or a "
+                     "dead channel). Caught by stuck_x|y|z.",
+      {
+          axis_field(&S::axis, "The stuck axis: \"x\", \"y\" or \"z\"."),
+          field(&S::value_mps2, {.key = "value_mps2", .unit = "m/s²", .range = Range::closed(-200, 200),
+                                .required = true, .description = "What the axis reads."}),
+      },
+      defaults_from<S>()};
+  return t;
+}
+
+const Table& saturation_fault_table() {
+  using S = SaturationFault;
+  static const Table t{
+      "saturation_fault", "Fault: one axis's analogue output clips at ±level_mps2 (after the noise, before the "
+                          "quantisation), as a failing front end does. Caught by saturation_x|y|z.",
+      {
+          axis_field(&S::axis, "The clipping axis: \"x\", \"y\" or \"z\"."),
+          field(&S::level_mps2, {.key = "level_mps2", .unit = "m/s²", .range = Range::above_upto(0, 200),
+                                .required = true, .description = "Clip level (the output stays within ±level)."}),
+      },
+      defaults_from<S>()};
+  return t;
+}
+
+const Table& sim_faults_table() {
+  using F = SimFaults;
+  static const Table t{
+      "sim_faults", "Defects of a simulated part, each caught by the check named after it; every key is optional.",
+      {
+          optional_object_field(&F::stuck, {.key = "stuck", .default_text = "none",
+                                            .description = "One axis stuck at a constant (fails stuck_x|y|z).",
+                                            .table = &stuck_fault_table()}),
+          optional_object_field(&F::saturation, {.key = "saturation", .default_text = "none",
+                                                 .description = "One axis clipping (fails saturation_x|y|z).",
+                                                 .table = &saturation_fault_table()}),
+          field(&F::self_test_gain, {.key = "self_test_gain", .range = Range::at_least(0),
+                                    .description = "Factor on the chip's self-test response (1 = a typical part; "
+                                                   "0.3 or 3 fails self_test_x|y|z)."}),
+          // Counter-based like the noise: transaction k to this chip NACKs when a SplitMix64 uniform of
+          // (seed, k) is below the rate, so a run repeats exactly.
+          field(&F::nack_rate, {.key = "nack_rate", .range = Range::closed(0, 1),
+                               .description = "Probability that an I2C transaction to this chip is not acknowledged "
+                                              "(an intermittent contact; drawn deterministically from the seed). "
+                                              "Any NACK makes the DUT ERROR."}),
+      },
+      defaults_from<F>()};
+  return t;
+}
+
 const Table& sim_device_table() {
   using D = SimDeviceConfig;
   static const Table t{
@@ -122,6 +196,10 @@ const Table& sim_device_table() {
                             .description = "Simulate a missing chip (NACK)."}),
           field(&D::who_am_i, {.key = "who_am_i", .type = Type::byte, .default_text = "the model's",
                               .description = "WHO_AM_I to report (wrong-chip fault simulation)."}),
+          object_field(&D::faults, {.key = "faults", .default_text = "none (a healthy part)",
+                                   .description = "Simulated defects: stuck axis, saturation, self-test gain, "
+                                                  "intermittent NACK.",
+                                   .table = &sim_faults_table()}),
       },
       defaults_from<D>()};
   return t;
@@ -195,7 +273,8 @@ const Table& rig_table() {
 }
 
 std::vector<const Table*> rig_tables() {
-  return {&rig_table(), &axis_table(), &line_table(), &sim_device_table(), &sim_world_table()};
+  return {&rig_table(),        &axis_table(),         &line_table(),           &sim_device_table(),
+          &sim_faults_table(), &stuck_fault_table(), &saturation_fault_table(), &sim_world_table()};
 }
 
 }  // namespace tr::config

@@ -9,6 +9,9 @@ const Table& rig_table();         // top-level keys of both kinds (Field::only_k
 const Table& axis_table();        // table / flip
 const Table& line_table();        // a GPIO line
 const Table& sim_device_table();  // devices[] of a sim rig
+const Table& sim_faults_table();  // devices[].faults
+const Table& stuck_fault_table();       // devices[].faults.stuck
+const Table& saturation_fault_table();  // devices[].faults.saturation
 const Table& sim_world_table();   // the "sim" object
 
 // Every rig table, in the order the README lists them.

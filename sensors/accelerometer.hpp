@@ -1,6 +1,7 @@
 #pragma once
 // What the sequencer needs from an accelerometer driver. Drivers are register-level and talk only
 // to hal::I2cDevice; they sleep only through hal::Clock.
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -45,6 +46,9 @@ struct SelfTestResult {
   // The accepted window per axis. Where the manufacturer limits the magnitude of the change (ST:
   // LSM9DS1), the window applies to |response_mps2|; otherwise (InvenSense) to the signed response.
   Eigen::Vector3d low_mps2 = Eigen::Vector3d::Zero(), high_mps2 = Eigen::Vector3d::Zero();
+  // An axis whose output hit the register's full scale, on or off: its response is no measurement
+  // (a 3× response on top of gravity clips at ±2 g and can land inside the window) and it fails.
+  std::array<bool, 3> saturated{};
   std::string detail;  // what was compared, human-readable
 };
 

@@ -66,7 +66,9 @@ std::string describe_mismatch(const RegisterMismatch<Reg>& m) {
          hal::hex8(m.setting.clear) + " clear)";
 }
 
-// Runs `f`; a transfer error becomes DeviceError("<describe()>: <doing>: <I2C error>").
+// Runs `f`; a transfer error becomes DeviceError("<describe()>: <doing>: <I2C error>"). No retry, on
+// purpose: the I2C error names the bus, address and register of the failed transaction, and a
+// production screening must not hide an intermittent contact (the sequencer makes the DUT ERROR).
 template <class F>
 decltype(auto) with_context(const Accelerometer& dev, const char* doing, F&& f) {
   try {

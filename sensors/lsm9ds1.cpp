@@ -144,6 +144,7 @@ SelfTestResult Lsm9ds1::self_test() {
       const int k = static_cast<int>(i);
       const double resp_mg = (on.lsb[k] - off.lsb[k]) * mg_per_lsb;
       const bool saturated = on.saturated[i] || off.saturated[i];
+      t.saturated[i] = saturated;
       const bool ok = !saturated && std::abs(resp_mg) >= kSelfTestMinMg && std::abs(resp_mg) <= kSelfTestMaxMg;
       t.response_mps2[k] = resp_mg * mps2_per_mg;
       t.low_mps2[k] = kSelfTestMinMg * mps2_per_mg;

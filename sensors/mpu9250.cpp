@@ -187,6 +187,7 @@ SelfTestResult Mpu9250::self_test() {
       const double lo = codes[i] ? kSelfTestRatioMin * otp : kSelfTestAbsMinG * kSelfTestLsbPerG;
       const double hi = codes[i] ? kSelfTestRatioMax * otp : kSelfTestAbsMaxG * kSelfTestLsbPerG;
       const bool saturated = on.saturated[i] || off.saturated[i];
+      t.saturated[i] = saturated;
       const bool ok = !saturated && resp >= lo && resp <= hi;
       t.response_mps2[k] = resp * mps2_per_lsb;
       t.low_mps2[k] = lo * mps2_per_lsb;

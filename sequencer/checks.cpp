@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Core>
+
 #include <spdlog/fmt/fmt.h>
 
 #include "sensors/datasheet_spec.hpp"
@@ -151,9 +153,132 @@ std::vector<Check> judge_self_test(const sensors::SelfTestResult& st, config::Ch
   for (int k = 0; k < 3; ++k) {
     const double v = magnitude ? std::abs(st.response_mps2[k]) : st.response_mps2[k];
     Check c = within(std::string("self_test_") + "xyz"[k], v, st.low_mps2[k], st.high_mps2[k], 0.0, "m/s^2");
-    c.message = fmt::format("self_test_{} response {}{:.3f} m/s² ({:.0f} mg), window [{:.3f}, {:.3f}] m/s² ({} {:g}..{:g})",
-                            "xyz"[k], magnitude ? "|on − off| = " : "on − off = ", v, v / kMg, st.low_mps2[k],
+    // A clipped output (the driver's own verdict fails it too) measures the register's full scale,
+    // not the response, whatever window it lands in.
+    if (st.saturated[k]) c.passed = c.marginal = false;
+    c.message = fmt::format("self_test_{} response {}{:.3f} m/s² ({:.0f} mg){}, window [{:.3f}, {:.3f}] m/s² ({} {:g}..{:g})",
+                            "xyz"[k], magnitude ? "|on − off| = " : "on − off = ", v, v / kMg,
+                            st.saturated[k] ? " with the output saturated (no measurement)" : "", st.low_mps2[k],
                             st.high_mps2[k], ds.self_test.units, ds.self_test.lo, ds.self_test.hi);
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+namespace {
+
+// The direction of gravity in the sensor frame the schedule puts a stop at (sim/sweep_geometry.hpp
+// and README "default mount"): Z sweep g·(cos θ, sin θ, 0), Y sweep g·(cos θ, 0, sin θ).
+Eigen::Vector3d nominal_gravity(config::SweepAxis seg, double angle_deg) {
+  const double t = angle_deg * M_PI / 180.0;
+  return seg == config::SweepAxis::Z ? Eigen::Vector3d(std::cos(t), std::sin(t), 0)
+                                     : Eigen::Vector3d(std::cos(t), 0, std::sin(t));
+}
+
+struct StopRef {
+  config::SweepAxis segment;
+  const StopResult* stop;
+};
+
+std::string where(const StopRef& s) { return fmt::format("{} {:g}°", config::to_char(s.segment), s.stop->angle_deg); }
+
+// "Z 45°, Z 60°, … (14 stops)": at most `shown` named, then the count.
+std::string list_stops(const std::vector<StopRef>& stops, size_t shown = 6) {
+  std::string out;
+  for (size_t i = 0; i < stops.size() && i < shown; ++i) out += (i ? ", " : "") + where(stops[i]);
+  if (stops.size() > shown) out += fmt::format(", … ({} stops)", stops.size());
+  return out;
+}
+
+// Fewer samples than this at a stop and a constant reading could be chance: with the smallest noise
+// of a healthy part on any configured range (≈ 1.7 LSB: MPU-9250 at ±16 g behind its 5 Hz filter)
+// n samples all round to one value with probability below 0.25^(n−1), 1e-11 at n = 20.
+constexpr int kFlatMinSamples = 20;
+
+}  // namespace
+
+std::vector<Check> judge_defects(const DeviceAnalysis& a, double g, double mps2_per_lsb) {
+  std::vector<StopRef> stops;
+  for (const auto& seg : a.segments)
+    for (const auto& st : seg.stops) stops.push_back({seg.axis, &st});
+  std::vector<Check> out;
+  if (stops.empty()) return out;
+  for (int k = 0; k < 3; ++k) {
+    const char ax = "xyz"[k];
+    // stuck_<axis>. A healthy axis's stop means follow s·g·(nominal component) + b: their span is
+    // s times the geometry's (the bias cancels; misalignment within the datasheet changes it by
+    // < 0.1 %), so in-spec parts give 0.97..1.03 and a 4 % sensitivity error 0.96 (for
+    // sensitivity_* to fail). A stuck axis reads one constant: 0. An axis that clips at ±L spans
+    // at most 2L: below 0.5 g it no longer follows gravity over half its range and fails here too.
+    // The limit 0.5 lies 0.47 from either case, thousands of u away (u ≈ 1e-4 on 500 samples).
+    const StopRef *lo = &stops[0], *hi = &stops[0];
+    double e_lo = nominal_gravity(stops[0].segment, stops[0].stop->angle_deg)[k], e_hi = e_lo;
+    for (const auto& s : stops) {
+      if (s.stop->mean_mps2[k] < lo->stop->mean_mps2[k]) lo = &s;
+      if (s.stop->mean_mps2[k] > hi->stop->mean_mps2[k]) hi = &s;
+      const double e = nominal_gravity(s.segment, s.stop->angle_deg)[k];
+      e_lo = std::min(e_lo, e);
+      e_hi = std::max(e_hi, e);
+    }
+    const double expected = (e_hi - e_lo) * g;
+    if (expected >= 0.5 * g) {
+      const double span = hi->stop->mean_mps2[k] - lo->stop->mean_mps2[k];
+      auto u_mean = [k](const StopRef& s) {
+        return s.stop->samples > 0 ? s.stop->std_mps2[k] / std::sqrt(double(s.stop->samples)) : 0.0;
+      };
+      Check c;
+      c.name = std::string("stuck_") + ax;
+      c.value = span / expected;
+      c.limit = 0.5;
+      c.units = "1";
+      c.comparison = ">=";
+      c.passed = std::isfinite(c.value) && c.value >= c.limit;
+      c.u = std::hypot(u_mean(*lo), u_mean(*hi)) / expected;
+      c.marginal = std::isfinite(c.value) && std::abs(c.value - c.limit) <= 2 * c.u;
+      c.message = fmt::format(
+          "stuck_{} = {:.3f}: the {} stop means of {} span {:.3f} m/s² ({:+.3f} at {} .. {:+.3f} at {}), of the "
+          "{:.3f} m/s² the schedule's geometry gives; limit ≥ {:g}{}",
+          ax, c.value, stops.size(), ax, span, lo->stop->mean_mps2[k], where(*lo), hi->stop->mean_mps2[k], where(*hi),
+          expected, c.limit, c.passed ? "" : fmt::format(" — {} does not follow gravity", ax));
+      out.push_back(std::move(c));
+    }
+  }
+  for (int k = 0; k < 3 && mps2_per_lsb > 0; ++k) {
+    const char ax = "xyz"[k];
+    // saturation_<axis>. Clipping (a front end at its rail, or the output register at full scale)
+    // turns every sample at the stop into the same code: a sample std of exactly 0. A healthy part's
+    // noise is many LSB (MPU-9250 at ±2 g behind 44 Hz: ≈ 40 LSB; the least on any range ≈ 1.7
+    // LSB), so its std is never below half an LSB at a stop of ≥ kFlatMinSamples samples. Flat
+    // stops count only while the axis is live elsewhere (some stop not flat): an axis flat at
+    // every stop is not clipping but dead or noise-free (stuck_<axis> judges it, and an emulated
+    // chip such as i2c-stub, a register file, returns a constant without any defect).
+    const double flat_below = 0.5 * mps2_per_lsb;
+    std::vector<StopRef> flat;
+    bool live = false;
+    for (const auto& s : stops) {
+      if (s.stop->samples < kFlatMinSamples) continue;
+      if (s.stop->std_mps2[k] < flat_below) flat.push_back(s);
+      else live = true;
+    }
+    Check c;
+    c.name = std::string("saturation_") + ax;
+    c.value = live ? double(flat.size()) : 0.0;
+    c.limit = 0;
+    c.units = "stops";
+    c.passed = c.value <= c.limit;
+    if (!live && !flat.empty())
+      c.message = fmt::format("saturation_{} = 0: {} does not vary at any stop (std < {:.2g} m/s², half an LSB), "
+                              "so nothing to tell clipping from; limit ≤ 0 flat stops",
+                              ax, ax, flat_below);
+    else if (flat.empty())
+      c.message = fmt::format("saturation_{} = 0: {} varies at every stop (std ≥ {:.2g} m/s², half an LSB); "
+                              "limit ≤ 0 flat stops",
+                              ax, ax, flat_below);
+    else
+      c.message = fmt::format("saturation_{} = {}: {} reads a constant (std < {:.2g} m/s², half an LSB) at {}: "
+                              "{:+.3f} m/s² at {}, while it varies at the other stops; limit ≤ 0 flat stops",
+                              ax, flat.size(), ax, flat_below, list_stops(flat), flat.front().stop->mean_mps2[k],
+                              where(flat.front()));
     out.push_back(std::move(c));
   }
   return out;

@@ -49,6 +49,17 @@ std::vector<Check> judge_parameters(const ParameterEstimates& e, config::ChipMod
 // magnitude, as ST limits it). None when the chip has no self-test.
 std::vector<Check> judge_self_test(const sensors::SelfTestResult& st, config::ChipModel model);
 
+// The checks named after a part's defects, per axis, from the per-stop data of all stops:
+//  stuck_x|y|z       the axis follows gravity: value = (max − min of its stop means) / (the span the
+//                    schedule's geometry gives that axis, 2g for a full 360° sweep of it), ">=" 0.5.
+//                    Left out for an axis the schedule swings through less than 0.5 g (z in a
+//                    Z-only recipe), which no reading could show to be stuck or not.
+//  saturation_x|y|z  the axis does not clip: value = the stops at which its samples do not vary (std
+//                    below half an LSB of the configured range, `mps2_per_lsb`) while at other stops
+//                    they do, "<=" 0.
+// `g_local_mps2` is the recipe's g (the geometry's span); `mps2_per_lsb` ≤ 0 leaves saturation out.
+std::vector<Check> judge_defects(const DeviceAnalysis& a, double g_local_mps2, double mps2_per_lsb);
+
 bool all_passed(const std::vector<Check>& checks);
 
 }  // namespace tr::sequencer

@@ -69,6 +69,7 @@ void judge_device(DeviceRecord& d, const config::Recipe& recipe) {
     for (auto& c : judge_parameters(e, d.spec.model, recipe.spec, schedule_determines_bias_scale(recipe)))
       d.checks.push_back(std::move(c));
   }
+  for (auto& c : judge_defects(d.analysis, recipe.gravity_mps2, d.mps2_per_lsb)) d.checks.push_back(std::move(c));
   d.outcome = all_passed(d.checks) ? Outcome::pass : Outcome::fail;
 }
 

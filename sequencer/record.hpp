@@ -81,6 +81,7 @@ struct DeviceRecord {
   Outcome outcome = Outcome::error;
   std::string error;  // why ERROR, empty otherwise
   double odr_hz = 0, bandwidth_hz = 0, range_g = 0;
+  double mps2_per_lsb = 0;  // the output's resolution at range_g (the driver's plan); 0 = unknown
   bool analysed = false;  // false when no stop was captured
   DeviceAnalysis analysis;  // the segments and their stops, eqs. 1-3
   std::vector<Check> checks;

@@ -13,16 +13,20 @@ namespace {
 
 // The chip filter a run with this recipe configured: the drivers' own choice (capture.csv does not
 // record it), so noise_density is judged on a recorded capture as it was in the run.
-double planned_bandwidth_hz(config::ChipModel model, const config::CaptureSpec& c) {
+// (and its resolution, which saturation_* needs).
+sensors::AppliedSettings planned_settings(config::ChipModel model, const config::CaptureSpec& c) {
   sensors::AccelSettings want;
   want.range_g = c.range_g;
   want.rate_hz = c.rate_hz;
   want.bandwidth_hz = c.bandwidth_hz;
   try {
-    return model == config::ChipModel::mpu9250 ? sensors::Mpu9250::plan(want).applied.bandwidth_hz
-                                               : sensors::Lsm9ds1::plan(want).applied.bandwidth_hz;
+    return model == config::ChipModel::mpu9250 ? sensors::Mpu9250::plan(want).applied
+                                               : sensors::Lsm9ds1::plan(want).applied;
   } catch (const std::exception&) {
-    return 0;  // noise_density then says the bandwidth is not known
+    sensors::AppliedSettings none;
+    none.bandwidth_hz = 0;  // noise_density then says the bandwidth is not known
+    none.mps2_per_lsb = 0;  // and saturation_* is left out
+    return none;
   }
 }
 
@@ -54,7 +58,9 @@ DeviceRecord device_from_capture(const config::DeviceSpec& spec, const std::vect
     return d;
   }
   d.odr_hz = it->odr_hz();
-  d.bandwidth_hz = planned_bandwidth_hz(spec.model, recipe.capture);
+  const auto planned = planned_settings(spec.model, recipe.capture);
+  d.bandwidth_hz = planned.bandwidth_hz;
+  d.mps2_per_lsb = planned.mps2_per_lsb;
   analyse_whole_device(d, stop_results(*it), recipe);
   judge_device(d, recipe);
   return d;

@@ -34,6 +34,14 @@ Eigen::Vector3d calibrated(const DeviceRecord& d, const Eigen::Vector3d& m) {
   return m - d.analysis.offsets_mps2;
 }
 
+// A DUT whose axis is stuck or clips does not measure where gravity points: its angles are no
+// evidence about the table (a stuck x gave the rig a 22° "error" and the run an ERROR).
+bool measures_gravity(const DeviceRecord& d) {
+  for (const auto& c : d.checks)
+    if (!c.passed && (c.name.rfind("stuck_", 0) == 0 || c.name.rfind("saturation_", 0) == 0)) return false;
+  return true;
+}
+
 }  // namespace
 
 std::optional<RigCheckRecord> check_table_angles(const std::vector<DeviceRecord>& devices, double limit_deg) {
@@ -41,7 +49,7 @@ std::optional<RigCheckRecord> check_table_angles(const std::vector<DeviceRecord>
   std::map<std::pair<size_t, size_t>, std::vector<double>> errors;
   std::map<std::pair<size_t, size_t>, std::pair<config::SweepAxis, double>> names;
   for (const auto& d : devices) {
-    if (!d.analysed || d.outcome == Outcome::error) continue;
+    if (!d.analysed || d.outcome == Outcome::error || !measures_gravity(d)) continue;
     for (size_t s = 0; s < d.analysis.segments.size(); ++s) {
       const auto& seg = d.analysis.segments[s];
       const int k2 = seg.axis == config::SweepAxis::Z ? 1 : 2;  // the other axis of the sweep plane

@@ -17,8 +17,9 @@ inline constexpr double kDefaultMaxTableAngleErrorDeg = 1.0;
 
 // Angle error per stop = atan2 of the calibrated mean ((m − b) ./ s, bias and scale from the
 // six-parameter fit) in the sweep plane − commanded angle, each DUT's mounting offset (its error at
-// the segment's first stop, reached straight from home) removed, then the median over DUTs. None
-// without an analysed DUT.
+// the segment's first stop, reached straight from home) removed, then the median over DUTs. A DUT
+// that failed stuck_* or saturation_* is left out (its axis does not show where gravity points).
+// None without an analysed DUT.
 std::optional<RigCheckRecord> check_table_angles(const std::vector<DeviceRecord>& devices,
                                                  double limit_deg = kDefaultMaxTableAngleErrorDeg);
 

@@ -127,6 +127,7 @@ class Screening {
       s.record.odr_hz = applied.odr_hz;
       s.record.bandwidth_hz = applied.bandwidth_hz;
       s.record.range_g = applied.range_g;
+      s.record.mps2_per_lsb = applied.mps2_per_lsb;
       s.active = true;
       spdlog::info("{}: {} ready, ODR {} Hz (asked {}), bandwidth {} Hz, ±{} g", s.record.spec.id, s.driver->describe(),
                    applied.odr_hz, want.rate_hz, applied.bandwidth_hz, applied.range_g);
@@ -135,6 +136,10 @@ class Screening {
     }
   }
 
+  // A transfer error (NACK, timeout) anywhere in a DUT's screening ends that DUT as ERROR, at once
+  // and for good: the drivers do not retry, because a retry would hide an intermittent contact (a
+  // socket pin, a cracked joint) that a production line must see and retest. The other DUTs of the
+  // fixture go on and are judged as usual.
   void fail_dut(DutState& s, const std::string& why) {
     s.active = false;
     s.record.outcome = Outcome::error;

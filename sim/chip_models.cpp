@@ -35,6 +35,14 @@ ErrorParams error_params(const config::SimDeviceConfig& cfg) {
   p.noise_ug_per_rthz = cfg.noise_ug_per_rthz.value_or(cfg.model == config::ChipModel::mpu9250
                                                            ? Mpu9250Model::kDefaultNoiseUgPerRtHz
                                                            : Lsm9ds1Model::kDefaultNoiseUgPerRtHz);
+  if (const auto& st = cfg.faults.stuck) {
+    p.stuck_axis = st->axis;
+    p.stuck_mps2 = st->value_mps2;
+  }
+  if (const auto& sat = cfg.faults.saturation) {
+    p.saturation_axis = sat->axis;
+    p.saturation_mps2 = sat->level_mps2;
+  }
   return p;
 }
 
@@ -44,10 +52,16 @@ std::shared_ptr<SimI2cTarget> make_chip_model(const config::SimDeviceConfig& cfg
   if (cfg.absent) return std::make_shared<AbsentChip>(cfg.bus, cfg.address);
   ErrorModel errors(error_params(cfg), seed);
   switch (cfg.model) {
-    case config::ChipModel::mpu9250:
-      return std::make_shared<Mpu9250Model>(clock, std::move(force), std::move(errors), seed, cfg.who_am_i);
-    case config::ChipModel::lsm9ds1:
-      return std::make_shared<Lsm9ds1Model>(clock, std::move(force), std::move(errors), cfg.who_am_i);
+    case config::ChipModel::mpu9250: {
+      auto m = std::make_shared<Mpu9250Model>(clock, std::move(force), std::move(errors), seed, cfg.who_am_i);
+      m->set_self_test_gain(cfg.faults.self_test_gain);
+      return m;
+    }
+    case config::ChipModel::lsm9ds1: {
+      auto m = std::make_shared<Lsm9ds1Model>(clock, std::move(force), std::move(errors), cfg.who_am_i);
+      m->set_self_test_gain(cfg.faults.self_test_gain);
+      return m;
+    }
   }
   throw std::invalid_argument("make_chip_model: unknown chip model");
 }

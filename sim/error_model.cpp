@@ -45,6 +45,13 @@ Eigen::Vector3d ErrorModel::sense(const Eigen::Vector3d& f, uint64_t k, double s
   return a;
 }
 
+Eigen::Vector3d ErrorModel::apply_faults(Eigen::Vector3d a) const {
+  if (p_.saturation_axis >= 0)
+    a[p_.saturation_axis] = std::clamp(a[p_.saturation_axis], -p_.saturation_mps2, p_.saturation_mps2);
+  if (p_.stuck_axis >= 0) a[p_.stuck_axis] = p_.stuck_mps2;
+  return a;
+}
+
 std::array<int16_t, 3> quantize(const Eigen::Vector3d& a, double mps2_per_lsb) {
   std::array<int16_t, 3> raw{};
   for (int i = 0; i < 3; ++i) {

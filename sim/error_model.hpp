@@ -9,6 +9,8 @@
 //   n  white noise, σ = ND[µg/√Hz]·1e-6·9.80665·√ENBW, ENBW = π/2·BW (first-order low-pass: the
 //      equivalent noise bandwidth of a single pole at -3 dB frequency BW is π/2 times BW)
 //   quant: round to the range's LSB;  sat: int16 clamp (the output register's full scale)
+//   faults (ErrorModel::apply_faults, on the analogue value before quant): a stuck axis reads its
+//   constant (no noise, no force); a saturating axis clips at ±level.
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -27,6 +29,11 @@ struct ErrorParams {
   Eigen::Vector3d scale_factor = Eigen::Vector3d::Ones();
   Eigen::Vector3d misalignment_deg = Eigen::Vector3d::Zero();  // rotation about x, then y, then z
   double noise_ug_per_rthz = 0;
+  // Fault injection (config::SimFaults): axis −1 = none.
+  int stuck_axis = -1;
+  double stuck_mps2 = 0;
+  int saturation_axis = -1;
+  double saturation_mps2 = 0;
 };
 
 // Counter-based Gaussian: SplitMix64 of (seed, k, axis) -> two uniforms -> Box–Muller.
@@ -48,6 +55,10 @@ class ErrorModel {
   double noise_sigma_mps2(double bandwidth_hz) const;
   // The analogue reading of global sample k before quantisation: S·M·f + b + σ·z(seed, k, axis).
   Eigen::Vector3d sense(const Eigen::Vector3d& f_mps2, uint64_t k, double sigma_mps2) const;
+  // The configured faults on a complete analogue reading (sense() plus what the chip adds: offset
+  // registers, self-test force): the stuck axis is replaced by its constant, the saturating axis
+  // clipped at ±level. Identity for a healthy part.
+  Eigen::Vector3d apply_faults(Eigen::Vector3d a_mps2) const;
 
  private:
   ErrorParams p_;

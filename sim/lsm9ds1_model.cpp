@@ -60,7 +60,8 @@ Eigen::Vector3d Lsm9ds1Model::self_test_force_mps2() const {
 
 std::array<int16_t, 3> Lsm9ds1Model::sample(uint64_t n) const {
   const Eigen::Vector3d f = force_(timeline_.time_of(n));
-  return quantize(errors_.sense(f, timeline_.global_index(n), sigma_mps2_) + self_test_force_mps2(), lsb_mps2_);
+  return quantize(errors_.apply_faults(errors_.sense(f, timeline_.global_index(n), sigma_mps2_) + self_test_force_mps2()),
+                  lsb_mps2_);
 }
 
 uint8_t Lsm9ds1Model::fifo_mode() const {

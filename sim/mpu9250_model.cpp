@@ -104,8 +104,8 @@ Eigen::Vector3d Mpu9250Model::self_test_force_mps2() const {
 
 std::array<int16_t, 3> Mpu9250Model::sample(uint64_t n) const {
   const Eigen::Vector3d f = force_(timeline_.time_of(n));
-  return quantize(errors_.sense(f, timeline_.global_index(n), sigma_mps2_) + offset_correction_mps2() +
-                      self_test_force_mps2(),
+  return quantize(errors_.apply_faults(errors_.sense(f, timeline_.global_index(n), sigma_mps2_) +
+                                       offset_correction_mps2() + self_test_force_mps2()),
                   lsb_mps2_);
 }
 

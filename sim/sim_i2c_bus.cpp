@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "sim/error_model.hpp"
+
 namespace tr::sim {
 
 void SimI2cBus::attach(uint8_t address, std::shared_ptr<SimI2cTarget> target) {
@@ -12,6 +14,12 @@ void SimI2cBus::attach(uint8_t address, std::shared_ptr<SimI2cTarget> target) {
     throw std::invalid_argument("simulated bus " + name_ + ": two devices at address " + hal::hex8(address));
 }
 
+void SimI2cBus::set_nack_rate(uint8_t address, double rate, uint64_t seed) {
+  if (!(rate >= 0 && rate <= 1)) throw std::invalid_argument("simulated bus " + name_ + ": NACK rate must be in [0, 1]");
+  if (rate == 0) intermittent_.erase(address);
+  else intermittent_[address] = {rate, seed, 0};
+}
+
 void SimI2cBus::transfer(uint8_t address, std::span<const uint8_t> tx, std::span<uint8_t> rx) {
   ++transfers_;
   const int reg = tx.empty() ? -1 : tx[0];
@@ -20,6 +28,14 @@ void SimI2cBus::transfer(uint8_t address, std::span<const uint8_t> tx, std::span
   if (auto n = nacks_.find(address); n != nacks_.end() && n->second > 0) {
     --n->second;
     throw hal::I2cError(name_, address, reg, "no acknowledge (injected fault)");
+  }
+  if (auto n = intermittent_.find(address); n != intermittent_.end()) {
+    Intermittent& f = n->second;
+    const uint64_t k = f.count++;
+    const double u = static_cast<double>(splitmix64(splitmix64(f.seed) ^ k) >> 11) * (1.0 / 9007199254740992.0);
+    if (u < f.rate)
+      throw hal::I2cError(name_, address, reg,
+                          "no acknowledge (simulated intermittent contact, transfer #" + std::to_string(k) + " to it)");
   }
   if (!tx.empty()) it->second->on_write(tx);
   if (!rx.empty()) it->second->on_read(rx);

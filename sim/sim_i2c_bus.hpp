@@ -34,12 +34,22 @@ class SimI2cBus final : public hal::I2cBus {
 
   // Fault injection: the next `count` transfers to `address` NACK.
   void inject_nacks(uint8_t address, unsigned count) { nacks_[address] += count; }
+  // Fault injection, an intermittent contact: each transfer to `address` NACKs with probability
+  // `rate`, decided counter-based like the noise: transfer k (counted per address from 0) NACKs when
+  // the SplitMix64 uniform of (seed, k) is below `rate`. The same run repeats its NACKs exactly.
+  void set_nack_rate(uint8_t address, double rate, uint64_t seed);
   uint64_t transfers() const { return transfers_; }
 
  private:
   std::string name_;
   std::map<uint8_t, std::shared_ptr<SimI2cTarget>> targets_;
   std::map<uint8_t, unsigned> nacks_;
+  struct Intermittent {
+    double rate = 0;
+    uint64_t seed = 0;
+    uint64_t count = 0;  // transfers to this address so far
+  };
+  std::map<uint8_t, Intermittent> intermittent_;
   uint64_t transfers_ = 0;
 };
 

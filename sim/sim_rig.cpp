@@ -71,7 +71,10 @@ SimRig::SimRig(const config::RigConfig& rig, const config::Recipe& recipe)
     ForceFn force = [this](hal::Nanos t) {
       return specific_force(table_->angle_deg(t), fixture_flip_deg(t), g_);
     };
-    b->attach(d.address, make_chip_model(d, clock_, std::move(force), splitmix64(rig.sim.seed * 1000003ull + i)));
+    const uint64_t seed = splitmix64(rig.sim.seed * 1000003ull + i);
+    b->attach(d.address, make_chip_model(d, clock_, std::move(force), seed));
+    // An intermittent contact NACKs on the bus, where a real adapter reports it (-EREMOTEIO/-ENXIO).
+    if (d.faults.nack_rate > 0) b->set_nack_rate(d.address, d.faults.nack_rate, seed ^ 0x4AC4ull);
   }
   // Buses the recipe names but no simulated device is on: present, and every address NACKs.
   for (const auto& spec : recipe.devices) {

@@ -27,8 +27,9 @@ TEST_F(DefaultScreening, EightTypicalDutsPass) {
   ASSERT_EQ(run_->report.devices.size(), 8u);
   for (const auto& d : run_->report.devices) {
     EXPECT_EQ(d.outcome, sequencer::Outcome::pass) << d.spec.id << " " << d.error;
-    // 2 paper checks per segment, and bias, sensitivity and noise density per axis.
-    EXPECT_EQ(d.checks.size(), 4u + 9u);
+    // 2 paper checks per segment, and per axis self-test, bias, sensitivity, noise density, stuck and
+    // saturation.
+    EXPECT_EQ(d.checks.size(), 4u + 3u + 9u + 6u);
     // Typical biases of tens of mg are clearly visible before correction; after eq. 3 what is
     // left is the scale and misalignment the offsets cannot remove (eq. 2 folds (s-1)·g into the
     // offset), well inside the limit.

@@ -72,7 +72,8 @@ TEST(ParameterChecks, PartsAtTheEdgeOfTolerancePassEverything) {
     for (const auto& d : run.report.devices) {
       EXPECT_EQ(d.outcome, sequencer::Outcome::pass) << d.spec.id << " corner " << corner << "\n" << messages(d);
       EXPECT_TRUE(failed(d).empty());
-      EXPECT_EQ(d.checks.size(), 2u * 2u + 9u);  // 2 paper checks per segment, 9 parameter checks
+      // 2 paper checks per segment, 3 self-test, 9 parameter and 6 defect checks (stuck_*, saturation_*)
+      EXPECT_EQ(d.checks.size(), 2u * 2u + 3u + 9u + 6u);
       // The fit recovers what was simulated.
       EXPECT_NEAR(check(d, "bias_z").value, (d.spec.model == config::ChipModel::mpu9250 ? mpu : lsm).bias_mps2[2], 2e-3);
     }
@@ -190,11 +191,13 @@ TEST(ParameterChecks, PairsMethodAndRecipeOverrides) {
   EXPECT_NE(check(tm, "bias_x").message.find("limit ±30 mg (pairs)"), std::string::npos) << check(tm, "bias_x").message;
 }
 
-// With spec.self_test the chips' own self-test runs before the sweep and is judged per axis against
+// With spec.self_test (the default) the chips' own self-test runs before the sweep and is judged per axis against
 // the driver's window (MPU-9250: 0.5..1.5 × the factory trim; LSM9DS1: 70..1500 mg).
 TEST(ParameterChecks, SelfTestIsJudgedPerAxisWhenTheRecipeAsks) {
   auto recipe = two_dut_recipe();
   const auto rig = rig_with(sim_dev(recipe.devices[0]), sim_dev(recipe.devices[1]));
+  ASSERT_TRUE(recipe.spec.self_test);  // the default: part of every screening
+  recipe.spec.self_test = false;
   EXPECT_FALSE(e2e::screen(recipe, rig, "st-off").report.devices[0].self_test);
   recipe.spec.self_test = true;
   const auto run = e2e::screen(recipe, rig, "st-on");

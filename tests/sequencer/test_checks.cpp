@@ -124,3 +124,60 @@ TEST(ParameterChecks, TwoSidedLimitsFromTheSpecTableAndNaNFails) {
   EXPECT_FALSE(t[0].passed);  // bias_x 0.5 m/s² = 51 mg > 40
   EXPECT_TRUE(t[2].passed);   // bias_y −71 mg within ±80
 }
+
+namespace {
+// A Z-only sweep of `angles` with x and y reading the nominal gravity and a noise std of `std` on
+// every axis (0: a noise-free emulation such as i2c-stub), `samples` per stop.
+DeviceAnalysis z_sweep(const std::vector<double>& angles, double std, int samples = 500) {
+  DeviceAnalysis a;
+  a.segments.resize(1);
+  a.segments[0].axis = config::SweepAxis::Z;
+  for (double ang : angles) {
+    StopResult s;
+    s.angle_deg = ang;
+    s.mean_mps2 = {9.81 * std::cos(ang * M_PI / 180), 9.81 * std::sin(ang * M_PI / 180), 0.1};
+    s.std_mps2 = Eigen::Vector3d::Constant(std);
+    s.samples = samples;
+    a.segments[0].stops.push_back(s);
+  }
+  return a;
+}
+const Check& named(const std::vector<Check>& cs, const std::string& n) {
+  for (const auto& c : cs)
+    if (c.name == n) return c;
+  throw std::runtime_error("no check " + n);
+}
+}  // namespace
+
+// Which axes the schedule swings through gravity decides which stuck_* exist: z along the rotation
+// axis of a Z-only sweep never sees gravity change, so nothing could tell it stuck.
+TEST(DefectChecks, StuckIsJudgedOnTheAxesTheScheduleSwings) {
+  const double lsb = 9.80665 / 16384;
+  const auto cs = judge_defects(z_sweep({0, 45, 90}, 40 * lsb), 9.81, lsb);
+  EXPECT_NEAR(named(cs, "stuck_x").value, 1.0, 1e-12);  // cos 0 − cos 90: the geometry's g
+  EXPECT_NEAR(named(cs, "stuck_y").value, 1.0, 1e-12);
+  EXPECT_TRUE(named(cs, "stuck_x").passed);
+  EXPECT_THROW(named(cs, "stuck_z"), std::runtime_error);
+  EXPECT_EQ(cs.size(), 2u + 3u);
+  for (const char* n : {"saturation_x", "saturation_y", "saturation_z"}) EXPECT_TRUE(named(cs, n).passed);
+}
+
+// A flat stop amid live ones is clipping; flat everywhere (noise-free data, a dead axis) is not; a
+// stop of a few samples cannot be called flat.
+TEST(DefectChecks, SaturationCountsFlatStopsOfALiveAxis) {
+  const double lsb = 9.80665 / 16384;
+  auto a = z_sweep({0, 90, 180, 270}, 40 * lsb);
+  a.segments[0].stops[1].std_mps2[1] = 0;  // y flat at 90°
+  auto cs = judge_defects(a, 9.81, lsb);
+  EXPECT_EQ(named(cs, "saturation_y").value, 1.0);
+  EXPECT_FALSE(named(cs, "saturation_y").passed);
+  EXPECT_NE(named(cs, "saturation_y").message.find("at Z 90°"), std::string::npos) << named(cs, "saturation_y").message;
+  EXPECT_TRUE(named(cs, "saturation_x").passed);
+  const auto quiet = judge_defects(z_sweep({0, 90, 180, 270}, 0), 9.81, lsb);
+  for (const char* n : {"saturation_x", "saturation_y", "saturation_z", "stuck_x", "stuck_y"})
+    EXPECT_TRUE(named(quiet, n).passed) << named(quiet, n).message;
+  auto few = z_sweep({0, 90, 180, 270}, 40 * lsb, 5);
+  few.segments[0].stops[1].std_mps2[1] = 0;
+  EXPECT_TRUE(named(judge_defects(few, 9.81, lsb), "saturation_y").passed);
+  EXPECT_EQ(judge_defects(a, 9.81, 0).size(), 2u);  // resolution unknown: saturation left out
+}

@@ -179,7 +179,11 @@ json recipe_json() {
           {"gravity_mps2", 9.8123},
           {"segments", json::array({{{"axis", "Z"}, {"angles_deg", kStops}}})},
           {"capture", {{"samples", kSamples}, {"rate_hz", 100}, {"mode", "poll"}, {"settle_s", 0.05}}},
-          {"limits", {{"g_norm_std_max_mps2", 1.0}, {"g_norm_corrected_std_max_mps2", 1.0}}}};
+          {"limits", {{"g_norm_std_max_mps2", 1.0}, {"g_norm_corrected_std_max_mps2", 1.0}}},
+          // The self-test is on by default, but i2c-stub is a register file: setting the ST bits
+          // changes no output, so the chip's self-test could only fail here. This test is about the
+          // kernel ABI of a whole screening, not the part, so it turns the self-test off.
+          {"spec", {{"self_test", false}}}};
 }
 
 void write_json(const std::string& path, const json& j) {
