@@ -170,7 +170,7 @@ const Table& spec_table() {
                  .description = "Run each chip's built-in self-test at the start (as `probe` does: MPU-9250 "
                                 "InvenSense's factory-trim ratio, LSM9DS1 ST's output-change window) and judge "
                                 "self_test_x|y|z against the driver's window. On by default, part of every "
-                                "screening (about 0.5 s of rig time per DUT); false only where the chip cannot "
+                                "screening (about 0.9 s of rig time per DUT, one after the other); false only where the chip cannot "
                                 "respond (i2c-stub)."}),
           object_field(&SpecConfig::mpu9250, {.key = "mpu9250", .default_text = "the datasheet's",
                                               .description = "Overrides for the MPU-9250.",

@@ -277,7 +277,7 @@ TEST(FaultKnobs, AWeakOrStrongSelfTestFailsSelfTestPerAxis) {
 TEST(FaultKnobs, AnIntermittentNackMakesThatDutAnErrorAndTheOthersAreJudged) {
   const auto recipe = four_dut_recipe();
   auto rig = rig_for(recipe);
-  rig.sim.devices[0].faults.nack_rate = 2e-3;  // dut1: about one transfer in 500
+  rig.sim.devices[0].faults.nack_rate = 2e-4;  // dut1: about one transfer in 5000, mid-sweep
   rig.sim.devices[2].faults.nack_rate = 0.01;  // dut5: one in 100, fails at once
   const auto run = e2e::screen(recipe, rig, "nack");
   const auto& m = by_id(run.report, "dut1");
@@ -290,8 +290,14 @@ TEST(FaultKnobs, AnIntermittentNackMakesThatDutAnErrorAndTheOthersAreJudged) {
     EXPECT_NE(d->error.find(tr::hal::hex8(d->spec.address)), std::string::npos) << d->error;
     EXPECT_TRUE(d->checks.empty());  // no verdict on the part
   }
-  EXPECT_TRUE(m.analysed) << "dut1's NACK came during the sweep: " << m.error;  // its stops so far are reported
-  EXPECT_FALSE(m.analysis.segments.empty());
+  // dut5 NACKs in its self-test, before any stop; dut1 in the sweep: its stops so far are reported.
+  EXPECT_NE(l.error.find("self-test"), std::string::npos) << l.error;
+  size_t stops = 0;
+  for (const auto& s : m.analysis.segments) stops += s.stops.size();
+  EXPECT_GT(stops, 0u) << m.error;
+  EXPECT_LT(stops, 48u) << m.error;
+  EXPECT_NE(m.error.find("reading the FIFO: I2C i2c-1 address 0x68 register 0x74: no acknowledge"), std::string::npos)
+      << m.error;
   expect_healthy(by_id(run.report, "dut2"));
   expect_healthy(by_id(run.report, "dut6"));
   EXPECT_EQ(run.report.outcome, sequencer::Outcome::error);

@@ -1,10 +1,13 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<testsuites name="tumblerig eol_8dut" tests="104" failures="0" errors="0" time="<wall>">
-  <testsuite name="dut1 mpu9250 i2c-1 0x68" tests="13" failures="0" errors="0">
+<testsuites name="tumblerig eol_8dut" tests="176" failures="0" errors="0" time="<wall>">
+  <testsuite name="dut1 mpu9250 i2c-1 0x68" tests="22" failures="0" errors="0">
     <testcase classname="dut1" name="g_norm_std[Z]"></testcase>
     <testcase classname="dut1" name="g_norm_corrected_std[Z]"></testcase>
     <testcase classname="dut1" name="g_norm_std[Y]"></testcase>
     <testcase classname="dut1" name="g_norm_corrected_std[Y]"></testcase>
+    <testcase classname="dut1" name="self_test_x"></testcase>
+    <testcase classname="dut1" name="self_test_y"></testcase>
+    <testcase classname="dut1" name="self_test_z"></testcase>
     <testcase classname="dut1" name="bias_x"></testcase>
     <testcase classname="dut1" name="sensitivity_x"></testcase>
     <testcase classname="dut1" name="bias_y"></testcase>
@@ -14,12 +17,21 @@
     <testcase classname="dut1" name="noise_density_x"></testcase>
     <testcase classname="dut1" name="noise_density_y"></testcase>
     <testcase classname="dut1" name="noise_density_z"></testcase>
+    <testcase classname="dut1" name="stuck_x"></testcase>
+    <testcase classname="dut1" name="stuck_y"></testcase>
+    <testcase classname="dut1" name="stuck_z"></testcase>
+    <testcase classname="dut1" name="saturation_x"></testcase>
+    <testcase classname="dut1" name="saturation_y"></testcase>
+    <testcase classname="dut1" name="saturation_z"></testcase>
   </testsuite>
-  <testsuite name="dut2 mpu9250 i2c-1 0x69" tests="13" failures="0" errors="0">
+  <testsuite name="dut2 mpu9250 i2c-1 0x69" tests="22" failures="0" errors="0">
     <testcase classname="dut2" name="g_norm_std[Z]"></testcase>
     <testcase classname="dut2" name="g_norm_corrected_std[Z]"></testcase>
     <testcase classname="dut2" name="g_norm_std[Y]"></testcase>
     <testcase classname="dut2" name="g_norm_corrected_std[Y]"></testcase>
+    <testcase classname="dut2" name="self_test_x"></testcase>
+    <testcase classname="dut2" name="self_test_y"></testcase>
+    <testcase classname="dut2" name="self_test_z"></testcase>
     <testcase classname="dut2" name="bias_x"></testcase>
     <testcase classname="dut2" name="sensitivity_x"></testcase>
     <testcase classname="dut2" name="bias_y"></testcase>
@@ -29,12 +41,21 @@
     <testcase classname="dut2" name="noise_density_x"></testcase>
     <testcase classname="dut2" name="noise_density_y"></testcase>
     <testcase classname="dut2" name="noise_density_z"></testcase>
+    <testcase classname="dut2" name="stuck_x"></testcase>
+    <testcase classname="dut2" name="stuck_y"></testcase>
+    <testcase classname="dut2" name="stuck_z"></testcase>
+    <testcase classname="dut2" name="saturation_x"></testcase>
+    <testcase classname="dut2" name="saturation_y"></testcase>
+    <testcase classname="dut2" name="saturation_z"></testcase>
   </testsuite>
-  <testsuite name="dut3 mpu9250 i2c-2 0x68" tests="13" failures="0" errors="0">
+  <testsuite name="dut3 mpu9250 i2c-2 0x68" tests="22" failures="0" errors="0">
     <testcase classname="dut3" name="g_norm_std[Z]"></testcase>
     <testcase classname="dut3" name="g_norm_corrected_std[Z]"></testcase>
     <testcase classname="dut3" name="g_norm_std[Y]"></testcase>
     <testcase classname="dut3" name="g_norm_corrected_std[Y]"></testcase>
+    <testcase classname="dut3" name="self_test_x"></testcase>
+    <testcase classname="dut3" name="self_test_y"></testcase>
+    <testcase classname="dut3" name="self_test_z"></testcase>
     <testcase classname="dut3" name="bias_x"></testcase>
     <testcase classname="dut3" name="sensitivity_x"></testcase>
     <testcase classname="dut3" name="bias_y"></testcase>
@@ -44,12 +65,21 @@
     <testcase classname="dut3" name="noise_density_x"></testcase>
     <testcase classname="dut3" name="noise_density_y"></testcase>
     <testcase classname="dut3" name="noise_density_z"></testcase>
+    <testcase classname="dut3" name="stuck_x"></testcase>
+    <testcase classname="dut3" name="stuck_y"></testcase>
+    <testcase classname="dut3" name="stuck_z"></testcase>
+    <testcase classname="dut3" name="saturation_x"></testcase>
+    <testcase classname="dut3" name="saturation_y"></testcase>
+    <testcase classname="dut3" name="saturation_z"></testcase>
   </testsuite>
-  <testsuite name="dut4 mpu9250 i2c-2 0x69" tests="13" failures="0" errors="0">
+  <testsuite name="dut4 mpu9250 i2c-2 0x69" tests="22" failures="0" errors="0">
     <testcase classname="dut4" name="g_norm_std[Z]"></testcase>
     <testcase classname="dut4" name="g_norm_corrected_std[Z]"></testcase>
     <testcase classname="dut4" name="g_norm_std[Y]"></testcase>
     <testcase classname="dut4" name="g_norm_corrected_std[Y]"></testcase>
+    <testcase classname="dut4" name="self_test_x"></testcase>
+    <testcase classname="dut4" name="self_test_y"></testcase>
+    <testcase classname="dut4" name="self_test_z"></testcase>
     <testcase classname="dut4" name="bias_x"></testcase>
     <testcase classname="dut4" name="sensitivity_x"></testcase>
     <testcase classname="dut4" name="bias_y"></testcase>
@@ -59,12 +89,21 @@
     <testcase classname="dut4" name="noise_density_x"></testcase>
     <testcase classname="dut4" name="noise_density_y"></testcase>
     <testcase classname="dut4" name="noise_density_z"></testcase>
+    <testcase classname="dut4" name="stuck_x"></testcase>
+    <testcase classname="dut4" name="stuck_y"></testcase>
+    <testcase classname="dut4" name="stuck_z"></testcase>
+    <testcase classname="dut4" name="saturation_x"></testcase>
+    <testcase classname="dut4" name="saturation_y"></testcase>
+    <testcase classname="dut4" name="saturation_z"></testcase>
   </testsuite>
-  <testsuite name="dut5 lsm9ds1 i2c-1 0x6a" tests="13" failures="0" errors="0">
+  <testsuite name="dut5 lsm9ds1 i2c-1 0x6a" tests="22" failures="0" errors="0">
     <testcase classname="dut5" name="g_norm_std[Z]"></testcase>
     <testcase classname="dut5" name="g_norm_corrected_std[Z]"></testcase>
     <testcase classname="dut5" name="g_norm_std[Y]"></testcase>
     <testcase classname="dut5" name="g_norm_corrected_std[Y]"></testcase>
+    <testcase classname="dut5" name="self_test_x"></testcase>
+    <testcase classname="dut5" name="self_test_y"></testcase>
+    <testcase classname="dut5" name="self_test_z"></testcase>
     <testcase classname="dut5" name="bias_x"></testcase>
     <testcase classname="dut5" name="sensitivity_x"></testcase>
     <testcase classname="dut5" name="bias_y"></testcase>
@@ -74,12 +113,21 @@
     <testcase classname="dut5" name="noise_density_x"></testcase>
     <testcase classname="dut5" name="noise_density_y"></testcase>
     <testcase classname="dut5" name="noise_density_z"></testcase>
+    <testcase classname="dut5" name="stuck_x"></testcase>
+    <testcase classname="dut5" name="stuck_y"></testcase>
+    <testcase classname="dut5" name="stuck_z"></testcase>
+    <testcase classname="dut5" name="saturation_x"></testcase>
+    <testcase classname="dut5" name="saturation_y"></testcase>
+    <testcase classname="dut5" name="saturation_z"></testcase>
   </testsuite>
-  <testsuite name="dut6 lsm9ds1 i2c-1 0x6b" tests="13" failures="0" errors="0">
+  <testsuite name="dut6 lsm9ds1 i2c-1 0x6b" tests="22" failures="0" errors="0">
     <testcase classname="dut6" name="g_norm_std[Z]"></testcase>
     <testcase classname="dut6" name="g_norm_corrected_std[Z]"></testcase>
     <testcase classname="dut6" name="g_norm_std[Y]"></testcase>
     <testcase classname="dut6" name="g_norm_corrected_std[Y]"></testcase>
+    <testcase classname="dut6" name="self_test_x"></testcase>
+    <testcase classname="dut6" name="self_test_y"></testcase>
+    <testcase classname="dut6" name="self_test_z"></testcase>
     <testcase classname="dut6" name="bias_x"></testcase>
     <testcase classname="dut6" name="sensitivity_x"></testcase>
     <testcase classname="dut6" name="bias_y"></testcase>
@@ -89,12 +137,21 @@
     <testcase classname="dut6" name="noise_density_x"></testcase>
     <testcase classname="dut6" name="noise_density_y"></testcase>
     <testcase classname="dut6" name="noise_density_z"></testcase>
+    <testcase classname="dut6" name="stuck_x"></testcase>
+    <testcase classname="dut6" name="stuck_y"></testcase>
+    <testcase classname="dut6" name="stuck_z"></testcase>
+    <testcase classname="dut6" name="saturation_x"></testcase>
+    <testcase classname="dut6" name="saturation_y"></testcase>
+    <testcase classname="dut6" name="saturation_z"></testcase>
   </testsuite>
-  <testsuite name="dut7 lsm9ds1 i2c-2 0x6a" tests="13" failures="0" errors="0">
+  <testsuite name="dut7 lsm9ds1 i2c-2 0x6a" tests="22" failures="0" errors="0">
     <testcase classname="dut7" name="g_norm_std[Z]"></testcase>
     <testcase classname="dut7" name="g_norm_corrected_std[Z]"></testcase>
     <testcase classname="dut7" name="g_norm_std[Y]"></testcase>
     <testcase classname="dut7" name="g_norm_corrected_std[Y]"></testcase>
+    <testcase classname="dut7" name="self_test_x"></testcase>
+    <testcase classname="dut7" name="self_test_y"></testcase>
+    <testcase classname="dut7" name="self_test_z"></testcase>
     <testcase classname="dut7" name="bias_x"></testcase>
     <testcase classname="dut7" name="sensitivity_x"></testcase>
     <testcase classname="dut7" name="bias_y"></testcase>
@@ -104,12 +161,21 @@
     <testcase classname="dut7" name="noise_density_x"></testcase>
     <testcase classname="dut7" name="noise_density_y"></testcase>
     <testcase classname="dut7" name="noise_density_z"></testcase>
+    <testcase classname="dut7" name="stuck_x"></testcase>
+    <testcase classname="dut7" name="stuck_y"></testcase>
+    <testcase classname="dut7" name="stuck_z"></testcase>
+    <testcase classname="dut7" name="saturation_x"></testcase>
+    <testcase classname="dut7" name="saturation_y"></testcase>
+    <testcase classname="dut7" name="saturation_z"></testcase>
   </testsuite>
-  <testsuite name="dut8 lsm9ds1 i2c-2 0x6b" tests="13" failures="0" errors="0">
+  <testsuite name="dut8 lsm9ds1 i2c-2 0x6b" tests="22" failures="0" errors="0">
     <testcase classname="dut8" name="g_norm_std[Z]"></testcase>
     <testcase classname="dut8" name="g_norm_corrected_std[Z]"></testcase>
     <testcase classname="dut8" name="g_norm_std[Y]"></testcase>
     <testcase classname="dut8" name="g_norm_corrected_std[Y]"></testcase>
+    <testcase classname="dut8" name="self_test_x"></testcase>
+    <testcase classname="dut8" name="self_test_y"></testcase>
+    <testcase classname="dut8" name="self_test_z"></testcase>
     <testcase classname="dut8" name="bias_x"></testcase>
     <testcase classname="dut8" name="sensitivity_x"></testcase>
     <testcase classname="dut8" name="bias_y"></testcase>
@@ -119,5 +185,11 @@
     <testcase classname="dut8" name="noise_density_x"></testcase>
     <testcase classname="dut8" name="noise_density_y"></testcase>
     <testcase classname="dut8" name="noise_density_z"></testcase>
+    <testcase classname="dut8" name="stuck_x"></testcase>
+    <testcase classname="dut8" name="stuck_y"></testcase>
+    <testcase classname="dut8" name="stuck_z"></testcase>
+    <testcase classname="dut8" name="saturation_x"></testcase>
+    <testcase classname="dut8" name="saturation_y"></testcase>
+    <testcase classname="dut8" name="saturation_z"></testcase>
   </testsuite>
 </testsuites>
