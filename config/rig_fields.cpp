@@ -157,8 +157,9 @@ const Table& sim_faults_table() {
                                                  .description = "One axis clipping (fails saturation_x|y|z).",
                                                  .table = &saturation_fault_table()}),
           field(&F::self_test_gain, {.key = "self_test_gain", .range = Range::at_least(0),
-                                    .description = "Factor on the chip's self-test response (1 = a typical part; "
-                                                   "0.3 or 3 fails self_test_x|y|z)."}),
+                                    .description = "Factor on the chip's self-test response (1 = a typical part; the "
+                                                   "MPU-9250 fails self_test_x|y|z at 0.3 or 3, the LSM9DS1's wider "
+                                                   "window below ≈ 0.13 or, saturating ±2 g, at 3)."}),
           // Counter-based like the noise: transaction k to this chip NACKs when a SplitMix64 uniform of
           // (seed, k) is below the rate, so a run repeats exactly.
           field(&F::nack_rate, {.key = "nack_rate", .range = Range::closed(0, 1),

@@ -306,3 +306,21 @@ TEST(FaultKnobs, AnIntermittentNackMakesThatDutAnErrorAndTheOthersAreJudged) {
   EXPECT_EQ(by_id(again.report, "dut1").error, m.error);
   EXPECT_EQ(by_id(again.report, "dut5").error, l.error);
 }
+
+// ST's window (70..1500 mg on |on − off|) is wide against this part's typical 550, 600, 700 mg: a
+// weak self-test fails only below ≈ 0.13× (x) — 0.3× (165..210 mg) is an in-window part for the
+// LSM9DS1, while the MPU-9250's 0.5..1.5 × factory trim fails it.
+TEST(FaultKnobs, TheLsm9ds1WindowTakesAThirdOfTheTypicalResponse) {
+  const auto recipe = four_dut_recipe();
+  auto rig = rig_for(recipe);
+  rig.sim.devices[2].faults.self_test_gain = 0.3;  // dut5
+  rig.sim.devices[3].faults.self_test_gain = 0.1;  // dut6
+  const auto run = e2e::screen(recipe, rig, "selftest-lsm");
+  const auto& weak = by_id(run.report, "dut5");
+  EXPECT_EQ(weak.outcome, sequencer::Outcome::pass) << messages(weak);
+  EXPECT_NEAR(check(weak, "self_test_x").value, 165 * kMg, 10 * kMg);
+  const auto& dead = by_id(run.report, "dut6");
+  EXPECT_FALSE(check(dead, "self_test_x").passed) << check(dead, "self_test_x").message;  // 55 mg
+  EXPECT_FALSE(check(dead, "self_test_y").passed) << check(dead, "self_test_y").message;  // 60 mg
+  EXPECT_NEAR(check(dead, "self_test_x").value, 55 * kMg, 10 * kMg);
+}
