@@ -45,6 +45,14 @@ bool trusted(const DeviceRecord& d) {
   return d.calibration && d.calibration->fit.fitted && d.calibration->fit.residual_std_mps2 <= kMaxVoterResidualMps2;
 }
 
+// A DUT whose axis is stuck or clips does not measure where gravity points: its angles are no
+// evidence about the table (a stuck x gave the rig a 22° "error" and the run an ERROR).
+bool measures_gravity(const DeviceRecord& d) {
+  for (const auto& c : d.checks)
+    if (!c.passed && (c.name.rfind("stuck_", 0) == 0 || c.name.rfind("saturation_", 0) == 0)) return false;
+  return true;
+}
+
 }  // namespace
 
 std::optional<RigCheckRecord> check_table_angles(const std::vector<DeviceRecord>& devices, double limit_deg) {
@@ -57,7 +65,7 @@ std::optional<RigCheckRecord> check_table_angles(const std::vector<DeviceRecord>
     return d.calibration && d.calibration->fit.fitted;
   });
   for (const auto& d : devices) {
-    if (!d.analysed || d.outcome == Outcome::error) continue;
+    if (!d.analysed || d.outcome == Outcome::error || !measures_gravity(d)) continue;
     if (any_fit && !trusted(d)) continue;
     for (size_t s = 0; s < d.analysis.segments.size(); ++s) {
       const auto& seg = d.analysis.segments[s];
