@@ -9,6 +9,21 @@ std::string to_string(ChipModel m) {
   return "?";
 }
 
+std::string to_string(CalibrationModel m) {
+  for (const auto& s : spellings(m))
+    if (s.value == m) return s.text;
+  return "?";
+}
+
+int parameter_count(CalibrationModel m) {
+  switch (m) {
+    case CalibrationModel::bias_scale: return 6;
+    case CalibrationModel::bias_scale_cross: return 8;
+    case CalibrationModel::bias_scale_cross_yz: return 9;
+  }
+  return 0;
+}
+
 char to_char(SweepAxis a) {
   for (const auto& s : spellings(a))
     if (s.value == a) return s.text[0];

@@ -75,12 +75,34 @@ inline constexpr Spelling<ParameterMethod> kParameterMethodSpellings[] = {{Param
                                                                           {ParameterMethod::pairs, "pairs"}};
 constexpr std::span<const Spelling<ParameterMethod>> spellings(ParameterMethod) { return kParameterMethodSpellings; }
 
+// The calibration model fitted to all stops (|g| = g_local at every stop, so it observes the Gram
+// matrix of the sensing directions, not their orientation):
+//   bias_scale           6 parameters: bias b and scale s per axis, m = diag(s)·f + b;
+//   bias_scale_cross     8: also the non-orthogonality (cosine) of the x–y and x–z sensing axes;
+//   bias_scale_cross_yz  9: also y–z, which a Z and a Y sweep cannot observe (f_y·f_z = 0 at every
+//                        stop), so load_recipe refuses it for every schedule a recipe can hold.
+enum class CalibrationModel { bias_scale, bias_scale_cross, bias_scale_cross_yz };
+inline constexpr Spelling<CalibrationModel> kCalibrationModelSpellings[] = {
+    {CalibrationModel::bias_scale, "bias+scale"},
+    {CalibrationModel::bias_scale_cross, "bias+scale+cross"},
+    {CalibrationModel::bias_scale_cross_yz, "bias+scale+cross+yz"}};
+constexpr std::span<const Spelling<CalibrationModel>> spellings(CalibrationModel) { return kCalibrationModelSpellings; }
+std::string to_string(CalibrationModel m);  // "bias+scale" | ...
+// Number of fitted parameters of a model (6, 8, 9).
+int parameter_count(CalibrationModel m);
+inline bool has_cross_terms(CalibrationModel m) { return m != CalibrationModel::bias_scale; }
+
+struct CalibrationConfig {
+  CalibrationModel model = CalibrationModel::bias_scale_cross;
+};
+
 // A recipe's tighter (or looser) figures for one model; unset ones come from the datasheet table
 // (sensors/datasheet_spec.hpp). Each is [x, y, z].
 struct SpecOverride {
   std::optional<std::array<double, 3>> bias_tol_mg;            // ± zero-g offset
   std::optional<std::array<double, 3>> sensitivity_tol_pct;    // ± scale factor
   std::optional<std::array<double, 3>> noise_density_ug_rthz;  // typical noise density
+  std::optional<double> cross_axis_tol_pct;                    // ± non-orthogonality of x–y and x–z [%]
 };
 
 struct SpecConfig {
@@ -106,6 +128,7 @@ struct Recipe {
   std::vector<Segment> segments;
   CaptureSpec capture;
   Limits limits;
+  CalibrationConfig calibration;  // the model fitted to all stops
   SpecConfig spec;  // parameter checks: bias, sensitivity and noise per axis against the datasheet
   std::array<std::optional<OffsetStop>, 3> offset_stops;  // x, y, z; empty = automatic
 };

@@ -132,6 +132,11 @@ Table spec_override_table(const char* name, const char* part) {
                  .range = Range::above_upto(0, 100000), .default_text = "the datasheet's",
                  .description = "Typical noise density [x, y, z]; noise_density_x|y|z must be ≤ noise_k times "
                                 "it."}),
+          field(&SpecOverride::cross_axis_tol_pct,
+                {.key = "cross_axis_tol_pct", .unit = "%", .range = Range::above_upto(0, 20),
+                 .default_text = "the datasheet's",
+                 .description = "Cross-axis tolerance ±: cross_axis_xy and cross_axis_xz (the fitted "
+                                "non-orthogonality of the sensing axes) must lie within it."}),
       },
       defaults_from<SpecOverride>()};
 }
@@ -148,16 +153,36 @@ const Table& spec_lsm9ds1_table() {
   return t;
 }
 
+const Table& calibration_table() {
+  static const Table t{
+      "calibration",
+      "The calibration model fitted to all stops of both sweeps (Levenberg–Marquardt on |g| = gravity_mps2). "
+      "|g| does not depend on where the axes point, only on the lengths of the sensing directions and the angles "
+      "between them, so the cross terms it sees are the axes' non-orthogonality (cosine ≈ C_ij + C_ji).",
+      {
+          field(&CalibrationConfig::model,
+                {.key = "model", .type = Type::choice,
+                 .default_text = "\"bias+scale+cross\"; \"bias+scale\" on a schedule that cannot determine it",
+                 .description = "\"bias+scale\": 6 parameters, m = diag(s)·f + b; \"bias+scale+cross\": 8, also "
+                                "the x–y and x–z non-orthogonality (checks cross_axis_xy, cross_axis_xz; needs a stop "
+                                "at least 10° off every multiple of 90° in both the Z and the Y sweep); "
+                                "\"bias+scale+cross+yz\": 9, refused: in a Z and a Y sweep f_y·f_z = 0 at every stop, "
+                                "so |g| is the same whatever the y–z term is."}),
+      },
+      defaults_from<CalibrationConfig>()};
+  return t;
+}
+
 const Table& spec_table() {
   static const Table t{
       "spec",
-      "Parameter checks per DUT and axis (bias_x|y|z, sensitivity_x|y|z, noise_density_x|y|z) against the "
-      "datasheet figures of sensors/datasheet_spec.cpp, which this object overrides per model and axis.",
+      "Parameter checks per DUT and axis (bias_x|y|z, sensitivity_x|y|z, noise_density_x|y|z, and with a "
+      "cross-term calibration model cross_axis_xy|xz) against the datasheet figures of sensors/datasheet_spec.cpp, which this object overrides per model and axis.",
       {
           field(&SpecConfig::method,
                 {.key = "method", .type = Type::choice,
                  .description = "Which estimate of bias and sensitivity the checks judge: \"fit\", the "
-                                "six-parameter fit over all stops, or \"pairs\", each axis from the stops where it "
+                                "calibration fit over all stops (cross_axis_* always come from it), or \"pairs\", each axis from the stops where it "
                                 "lies along +g and −g (b = (m₊ + m₋)/2, s = (m₊ − m₋)/(2g)). The report carries "
                                 "both."}),
           field(&SpecConfig::noise_k,
@@ -248,6 +273,9 @@ const Table& recipe_table() {
                        .expected = "an object with g_norm_std_max_mps2 and g_norm_corrected_std_max_mps2",
                        .required = true, .description = "Pass/fail limits, applied to every segment.",
                        .table = &limits_table()}),
+          object_field(&Recipe::calibration, {.key = "calibration", .default_text = "model \"bias+scale+cross\" (\"bias+scale\" when the schedule cannot determine it)",
+                                              .description = "The calibration model fitted to all stops.",
+                                              .table = &calibration_table()}),
           object_field(&Recipe::spec, {.key = "spec", .default_text = "the datasheet's, method \"fit\"",
                                        .description = "Parameter checks against the datasheet, and a line's own "
                                                       "figures.",
@@ -261,7 +289,7 @@ const Table& recipe_table() {
 
 std::vector<const Table*> recipe_tables() {
   return {&recipe_table(), &device_table(), &segment_table(), &capture_table(), &limits_table(),
-          &spec_table(), &spec_mpu9250_table(),
+          &calibration_table(), &spec_table(), &spec_mpu9250_table(),
           &spec_lsm9ds1_table(), &offset_stops_table(), &offset_stop_table()};
 }
 

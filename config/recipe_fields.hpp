@@ -10,6 +10,7 @@ const Table& device_table();       // devices[]
 const Table& segment_table();      // segments[]
 const Table& capture_table();      // capture
 const Table& limits_table();       // limits
+const Table& calibration_table(); // calibration: model
 const Table& spec_table();         // spec: method, noise_k, per-model overrides
 const Table& spec_mpu9250_table(); // spec.mpu9250
 const Table& spec_lsm9ds1_table(); // spec.lsm9ds1

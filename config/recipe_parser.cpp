@@ -1,5 +1,6 @@
 #include "config/recipe_parser.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -123,6 +124,64 @@ void parse_offset_stops(const json& j, const std::string& ptr, Issues& issues, R
   }
 }
 
+// A stop at least this far from every multiple of 90° puts gravity between two axes of its sweep
+// plane (|sin 2θ| ≥ sin 20°), which is what makes that plane's cross term observable.
+constexpr double kCrossMinOffAxisDeg = 10.0;
+
+bool off_axis(double angle_deg) {
+  const double r = std::fmod(std::abs(angle_deg), 90.0);
+  return std::min(r, 90.0 - r) >= kCrossMinOffAxisDeg - 1e-9;
+}
+
+// What a schema cannot check about the calibration model: whether the schedule determines it.
+// Only for a schedule that determines bias and scale at all (a Z and a Y sweep of ≥ 3 stops);
+// with one sweep plane the fit is not made and the report says why. A model the recipe names and
+// the schedule cannot determine is an error; the default model falls back to "bias+scale" on such
+// a schedule (so a recipe of stops at multiples of 90° stays valid), and the report names it.
+void check_calibration_model(const json& j, Issues& issues, Recipe& recipe) {
+  const CalibrationModel model = recipe.calibration.model;
+  const bool written = j.is_object() && j.contains("calibration") && j["calibration"].is_object() &&
+                       j["calibration"].contains("model");
+  const std::string ptr = "/calibration/model";
+  const std::string name = "\"" + to_string(model) + "\"";
+  if (model == CalibrationModel::bias_scale_cross_yz) {
+    issues.add(ptr, name + " (9 parameters) cannot be determined by any schedule a recipe holds: in the Z sweep "
+                           "gravity lies in the x–y plane and in the Y sweep in the x–z plane, so f_y·f_z = 0 at "
+                           "every stop and |g| is the same whatever the y–z term is (it would need a sweep about "
+                           "X); use \"bias+scale+cross\" (x–y and x–z) or \"bias+scale\"");
+    return;
+  }
+  if (!has_cross_terms(model)) return;
+  const Segment *z = nullptr, *y = nullptr;
+  std::size_t stops = 0;
+  for (const auto& seg : recipe.segments) {
+    (seg.axis == SweepAxis::Z ? z : y) = &seg;
+    stops += seg.angles_deg.size();
+  }
+  if (!z || !y || z->angles_deg.size() < 3 || y->angles_deg.size() < 3) return;
+  std::vector<std::string> why;
+  for (const Segment* seg : {z, y}) {
+    bool any = false;
+    for (double a : seg->angles_deg) any = any || off_axis(a);
+    if (!any)
+      why.push_back(std::string("the ") + to_char(seg->axis) + " sweep has no stop at least " +
+                    format_number(kCrossMinOffAxisDeg) + "° from every multiple of 90° (the " +
+                    (seg->axis == SweepAxis::Z ? "x–y" : "x–z") + " term needs gravity between two axes)");
+  }
+  const std::size_t need = static_cast<std::size_t>(parameter_count(model)) + 2;
+  if (stops < need)
+    why.push_back(std::to_string(stops) + " stops for " + std::to_string(parameter_count(model)) +
+                  " parameters (needs at least " + std::to_string(need) + ")");
+  if (why.empty()) return;
+  if (!written) {
+    recipe.calibration.model = CalibrationModel::bias_scale;
+    return;
+  }
+  std::string msg = name + " cannot be determined by this schedule: ";
+  for (std::size_t k = 0; k < why.size(); ++k) msg += (k ? "; " : "") + why[k];
+  issues.add(ptr, msg + "; use \"calibration\": {\"model\": \"bias+scale\"} or add such stops");
+}
+
 }  // namespace
 
 Recipe parse_recipe(const json& j, const std::string& source) {
@@ -138,6 +197,7 @@ Recipe parse_recipe(const json& j, const std::string& source) {
                 [&](const json& v, const std::string& p) { recipe.segments = parse_segments(v, p, issues); }},
                {"offset_stops",
                 [&](const json& v, const std::string& p) { parse_offset_stops(v, p, issues, recipe); }}});
+  check_calibration_model(j, issues, recipe);
   issues.throw_if_any();
   return recipe;
 }

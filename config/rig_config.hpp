@@ -57,6 +57,7 @@ struct SimDeviceConfig {
   std::array<double, 3> bias_mps2{0, 0, 0};
   std::array<double, 3> scale_factor{1, 1, 1};
   std::array<double, 3> misalignment_deg{0, 0, 0};  // small rotation of the sensing axes: about x, y, z
+  std::array<double, 6> cross_axis_pct{0, 0, 0, 0, 0, 0};  // C_ij in %, order xy, xz, yx, yz, zx, zy
   std::optional<double> noise_ug_per_rthz;          // default: datasheet
   bool absent = false;                              // simulate a missing chip (NACK)
   std::optional<uint8_t> who_am_i;                  // simulate a wrong chip

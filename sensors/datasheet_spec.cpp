@@ -12,7 +12,9 @@ const DatasheetSpec kMpu9250{
     "InvenSense PS-MPU-9250A-01 rev 1.0 (01/17/2014)",
     {{60, 60, 80}, "PS-MPU-9250A-01 rev 1.0 §3.2 Table 2, zero-g initial calibration tolerance (component level)"},
     {{3, 3, 3}, "PS-MPU-9250A-01 rev 1.0 §3.2 Table 2, sensitivity initial tolerance (component level)"},
-    {{2, 2, 2}, "PS-MPU-9250A-01 rev 1.0 §3.2 Table 2, cross-axis sensitivity"},
+    {{2, 2, 2}, "PS-MPU-9250A-01 rev 1.0 §3.2 Table 2, cross-axis sensitivity ±2 %; judged against the fitted "
+                "non-orthogonality of the x–y and x–z sensing axes (cross_axis_xy|xz), which is C_ij + C_ji to "
+                "first order"},
     {{300, 300, 300}, "PS-MPU-9250A-01 rev 1.0 §3.2 Table 2, noise power spectral density (low-noise mode); "
                       "RM-MPU-9250A-00 rev 1.6 ACCEL_CONFIG2 table gives the same 300 µg/√Hz for every DLPF setting"},
     {mpu9250::kSelfTestRatioMin, mpu9250::kSelfTestRatioMax, "ratio",
@@ -29,7 +31,10 @@ const DatasheetSpec kLsm9ds1{
                 "MPU-9250 (PS-MPU-9250A-01 Table 2) so both parts are screened alike; set spec.lsm9ds1 from a "
                 "population of good parts or ST's confirmation",
      true},
-    {{0, 0, 0}, "not given in DocID025715 Rev 2 (0 = no figure); not judged", true},
+    {{2, 2, 2}, "ASSUMPTION: DocID025715 Rev 2 Table 3 gives no cross-axis sensitivity; ±2 % is taken from the "
+                "MPU-9250 (PS-MPU-9250A-01 Table 2) so both parts are screened alike; set "
+                "spec.lsm9ds1.cross_axis_tol_pct from a population of good parts or ST's confirmation",
+     true},
     {{200, 200, 200}, "ASSUMPTION: DocID025715 Rev 2 gives no noise density; 200 µg/√Hz is a placeholder bracketed "
                       "by ST's LSM6DS-class parts (70..110 µg/√Hz) and the MPU-9250 (300 µg/√Hz); measure it",
      true},
@@ -54,6 +59,7 @@ EffectiveSpec effective_spec(config::ChipModel model, const config::SpecConfig& 
   apply(e.bias_tol_mg, ds.bias_tol_mg, o.bias_tol_mg);
   apply(e.sensitivity_tol_pct, ds.sensitivity_tol_pct, o.sensitivity_tol_pct);
   apply(e.noise_density_ug_rthz, ds.noise_density_ug_rthz, o.noise_density_ug_rthz);
+  e.cross_axis_tol_pct = o.cross_axis_tol_pct.value_or(ds.cross_axis_pct.value[0]);
   return e;
 }
 

@@ -28,7 +28,8 @@ struct DatasheetSpec {
   const char* document = "";
   SpecFigure bias_tol_mg;            // zero-g offset tolerance, ± per axis
   SpecFigure sensitivity_tol_pct;    // sensitivity (scale factor) tolerance, ± per axis
-  SpecFigure cross_axis_pct;         // cross-axis sensitivity, ± (informative: the fit has no cross terms)
+  SpecFigure cross_axis_pct;         // cross-axis sensitivity, ±: the limit of cross_axis_xy|xz (the
+                                     // fitted non-orthogonality of the sensing axes; [0] is used)
   SpecFigure noise_density_ug_rthz;  // typical noise density
   SelfTestWindow self_test;
 };
@@ -38,6 +39,7 @@ const DatasheetSpec& datasheet_spec(config::ChipModel model);
 // The datasheet figures with the recipe's overrides for this model applied.
 struct EffectiveSpec {
   std::array<double, 3> bias_tol_mg{}, sensitivity_tol_pct{}, noise_density_ug_rthz{};
+  double cross_axis_tol_pct = 0;
 };
 EffectiveSpec effective_spec(config::ChipModel model, const config::SpecConfig& recipe_spec);
 

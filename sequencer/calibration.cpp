@@ -10,38 +10,78 @@ namespace tr::sequencer {
 
 namespace {
 
-using Vec6 = Eigen::Matrix<double, 6, 1>;
-using Mat6 = Eigen::Matrix<double, 6, 6>;
-
 struct Eval {
   Eigen::VectorXd r;
   Eigen::MatrixXd J;
 };
 
-Eval evaluate(const std::vector<Eigen::Vector3d>& m, const Vec6& p, double g) {
-  Eval e{Eigen::VectorXd(m.size()), Eigen::MatrixXd(m.size(), 6)};
+// Parameters p: b (0..2), s (3..5), then with cross terms K_xy (6), K_xz (7).
+Eigen::Matrix3d cosines(const Eigen::VectorXd& p) {
+  Eigen::Matrix3d k = Eigen::Matrix3d::Identity();
+  if (p.size() >= 8) {
+    k(0, 1) = k(1, 0) = p[6];
+    k(0, 2) = k(2, 0) = p[7];
+  }
+  return k;
+}
+
+// r = √(uᵀK⁻¹u) − g with u = (m − b) ./ s; w = K⁻¹u, n = |r + g|:
+// ∂r/∂b_k = −w_k/(n s_k), ∂r/∂s_k = −w_k u_k/(n s_k), ∂r/∂K_ij = −w_i w_j / n (K symmetric).
+Eval evaluate(const std::vector<Eigen::Vector3d>& m, const Eigen::VectorXd& p, double g) {
+  const auto np = p.size();
+  Eval e{Eigen::VectorXd(m.size()), Eigen::MatrixXd(m.size(), np)};
+  const Eigen::Matrix3d kinv = cosines(p).inverse();
   for (size_t i = 0; i < m.size(); ++i) {
     Eigen::Vector3d u;
     for (int k = 0; k < 3; ++k) u[k] = (m[i][k] - p[k]) / p[3 + k];
-    const double n = u.norm();
+    const Eigen::Vector3d w = kinv * u;
+    const double n = std::sqrt(std::max(0.0, u.dot(w)));
     e.r[i] = n - g;
+    const double inv_n = n > 0 ? 1 / n : 0;
     for (int k = 0; k < 3; ++k) {
-      const double d = n > 0 ? u[k] / n : 0;       // d|u|/du_k
-      e.J(i, k) = -d / p[3 + k];                   // du_k/db_k = -1/s_k
-      e.J(i, 3 + k) = -d * u[k] / p[3 + k];        // du_k/ds_k = -u_k/s_k
+      e.J(i, k) = -w[k] * inv_n / p[3 + k];
+      e.J(i, 3 + k) = -w[k] * u[k] * inv_n / p[3 + k];
+    }
+    if (np >= 8) {
+      e.J(i, 6) = -w[0] * w[1] * inv_n;
+      e.J(i, 7) = -w[0] * w[2] * inv_n;
     }
   }
   return e;
 }
 
+bool admissible(const Eigen::VectorXd& p) {
+  if (p.segment<3>(3).minCoeff() <= 0) return false;
+  // K must stay positive definite, and a cosine beyond 0.5 (60° between axes) is no accelerometer.
+  if (p.size() >= 8) return std::abs(p[6]) < 0.5 && std::abs(p[7]) < 0.5 && p[6] * p[6] + p[7] * p[7] < 0.5;
+  return true;
+}
+
 }  // namespace
 
+Eigen::Vector3d calibrated_force(const Calibration& c, const Eigen::Vector3d& mean_mps2) {
+  const Eigen::Vector3d d = mean_mps2 - c.bias_mps2;
+  if (!config::has_cross_terms(c.model)) return d.cwiseQuotient(c.scale_factor);
+  Eigen::Matrix3d k = Eigen::Matrix3d::Identity();
+  k(0, 1) = k(1, 0) = c.cross_axis[0];
+  k(0, 2) = k(2, 0) = c.cross_axis[1];
+  const Eigen::Matrix3d gram = c.scale_factor.asDiagonal() * k * c.scale_factor.asDiagonal();
+  const Eigen::Matrix3d l = gram.llt().matrixL();
+  return l.triangularView<Eigen::Lower>().solve(d);
+}
+
 double calibrated_g_norm(const Calibration& c, const Eigen::Vector3d& mean_mps2) {
-  return ((mean_mps2 - c.bias_mps2).cwiseQuotient(c.scale_factor)).norm();
+  return calibrated_force(c, mean_mps2).norm();
 }
 
 Calibration fit_bias_scale(const std::vector<SegmentResult>& segments, double g) {
+  return fit_calibration(segments, g, config::CalibrationModel::bias_scale);
+}
+
+Calibration fit_calibration(const std::vector<SegmentResult>& segments, double g, config::CalibrationModel model) {
   Calibration c;
+  c.model = model;
+  const int np = config::parameter_count(model);
   std::vector<Eigen::Vector3d> m;
   bool z = false, y = false;
   for (const auto& seg : segments) {
@@ -49,30 +89,36 @@ Calibration fit_bias_scale(const std::vector<SegmentResult>& segments, double g)
     (seg.axis == config::SweepAxis::Z ? z : y) |= seg.stops.size() >= 3;
   }
   c.stops = static_cast<int>(m.size());
+  if (model == config::CalibrationModel::bias_scale_cross_yz) {
+    c.reason = "the y-z cross term is not observable from a Z and a Y sweep (f_y·f_z = 0 at every stop)";
+    return c;
+  }
   // One sweep plane leaves the swept-about axis' scale unobservable (it never sees gravity).
   if (!z || !y) {
     c.reason = "needs a Z and a Y sweep of at least 3 stops each";
     return c;
   }
-  if (m.size() < 8) {
-    c.reason = "needs at least 8 stops";
+  const size_t min_stops = np == 6 ? 8 : static_cast<size_t>(np) + 2;
+  if (m.size() < min_stops) {
+    c.reason = fmt::format("needs at least {} stops", min_stops);
     return c;
   }
-  Vec6 p;
-  p << 0, 0, 0, 1, 1, 1;
+  Eigen::VectorXd p = Eigen::VectorXd::Zero(np);
+  p.segment<3>(3).setOnes();
   double lambda = 1e-3;
   Eval e = evaluate(m, p, g);
   double cost = e.r.squaredNorm();
   bool converged = false;
   for (c.iterations = 0; c.iterations < 100; ++c.iterations) {
-    const Mat6 A = e.J.transpose() * e.J;
-    const Vec6 grad = e.J.transpose() * e.r;
-    Mat6 damped = A;
+    const Eigen::MatrixXd A = e.J.transpose() * e.J;
+    const Eigen::VectorXd grad = e.J.transpose() * e.r;
+    Eigen::MatrixXd damped = A;
     damped.diagonal() += lambda * A.diagonal().cwiseMax(1e-12);
-    const Vec6 step = damped.ldlt().solve(-grad);
-    const Vec6 trial = p + step;
-    if (trial.tail<3>().minCoeff() <= 0) {
+    const Eigen::VectorXd step = damped.ldlt().solve(-grad);
+    const Eigen::VectorXd trial = p + step;
+    if (!admissible(trial)) {
       lambda *= 10;
+      if (lambda > 1e12) break;
       continue;
     }
     const Eval et = evaluate(m, trial, g);
@@ -96,29 +142,39 @@ Calibration fit_bias_scale(const std::vector<SegmentResult>& segments, double g)
     c.reason = "did not converge in 100 iterations";
     return c;
   }
-  const Mat6 A = e.J.transpose() * e.J;
-  Eigen::FullPivLU<Mat6> lu(A);
+  const Eigen::MatrixXd A = e.J.transpose() * e.J;
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(A);
   if (!lu.isInvertible()) {
-    c.reason = "the stops do not determine all six parameters";
+    c.reason = np == 6 ? "the stops do not determine all six parameters"
+                       : fmt::format("the stops do not determine all {} parameters", np);
     return c;
   }
-  const double dof = static_cast<double>(m.size()) - 6.0;
+  const double dof = static_cast<double>(m.size()) - np;
   const double sigma2 = cost / dof;
-  const Mat6 cov = sigma2 * lu.inverse();
+  const Eigen::MatrixXd cov = sigma2 * lu.inverse();
   c.fitted = true;
   c.bias_mps2 = p.head<3>();
-  c.scale_factor = p.tail<3>();
+  c.scale_factor = p.segment<3>(3);
   for (int k = 0; k < 3; ++k) {
     c.bias_u_mps2[k] = std::sqrt(std::max(0.0, cov(k, k)));
     c.scale_u[k] = std::sqrt(std::max(0.0, cov(3 + k, 3 + k)));
   }
+  if (np >= 8)
+    for (int k = 0; k < 2; ++k) {
+      c.cross_axis[k] = p[6 + k];
+      c.cross_axis_u[k] = std::sqrt(std::max(0.0, cov(6 + k, 6 + k)));
+    }
   c.residual_std_mps2 = std::sqrt(sigma2);
   // A fit whose parameters the stops barely pin down is no calibration: say so rather than
   // report figures (and let the rig check lean on them).
-  if (c.scale_u.maxCoeff() > kMaxScaleU || c.bias_u_mps2.maxCoeff() > kMaxBiasUMps2) {
+  if (c.scale_u.maxCoeff() > kMaxScaleU || c.bias_u_mps2.maxCoeff() > kMaxBiasUMps2 ||
+      c.cross_axis_u.maxCoeff() > kMaxCrossU) {
     c.fitted = false;
-    c.reason = fmt::format("poorly determined by these stops (u(s) up to {:.3g}, u(b) up to {:.3g} m/s^2)",
-                           c.scale_u.maxCoeff(), c.bias_u_mps2.maxCoeff());
+    c.reason = np == 6 ? fmt::format("poorly determined by these stops (u(s) up to {:.3g}, u(b) up to {:.3g} m/s^2)",
+                                     c.scale_u.maxCoeff(), c.bias_u_mps2.maxCoeff())
+                       : fmt::format("poorly determined by these stops (u(s) up to {:.3g}, u(b) up to {:.3g} m/s^2, "
+                                     "u(cross) up to {:.3g} %)",
+                                     c.scale_u.maxCoeff(), c.bias_u_mps2.maxCoeff(), 100 * c.cross_axis_u.maxCoeff());
   }
   return c;
 }

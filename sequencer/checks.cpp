@@ -128,6 +128,19 @@ std::vector<Check> judge_parameters(const ParameterEstimates& e, config::ChipMod
                                   : fmt::format("sensitivity_{} not determined ({}): {}", ax, method, why);
     out.push_back(std::move(cs));
   }
+  // The sensing axes' non-orthogonality, from the fit whatever the method (the pairs cannot see it).
+  const bool cross = e.fit && config::has_cross_terms(e.fit->model);
+  for (int k = 0; k < 2 && bias_scale && cross; ++k) {
+    static const char* const kPair[2] = {"xy", "xz"};
+    const std::string name = std::string("cross_axis_") + kPair[k];
+    const double v = e.fit->fitted ? 100 * e.fit->cross_axis[k] : nan;
+    const double tol = es.cross_axis_tol_pct;
+    Check c = within(name, v, -tol, tol, e.fit->fitted ? 100 * e.fit->cross_axis_u[k] : 0.0, "%");
+    c.message = std::isfinite(v) ? fmt::format("{} = {} % (cosine between the {} and {} sensing axes), limit ±{:g} % (fit)",
+                                               name, signed_num(v, 2), kPair[k][0], kPair[k][1], tol)
+                                 : fmt::format("{} not determined (fit): {}", name, e.fit->reason);
+    out.push_back(std::move(c));
+  }
   for (int k = 0; k < 3; ++k) {
     const std::string ax(1, "xyz"[k]);
     const bool ok = e.noise && e.noise->determined;

@@ -34,7 +34,8 @@ std::vector<Check> judge(const DeviceAnalysis& a, const config::Limits& limits, 
 
 // The parameter checks of one DUT against its model's specification (datasheet table with the
 // recipe's overrides): bias_x|y|z and sensitivity_x|y|z by the recipe's method (the full fit or
-// the ± pairs), noise_density_x|y|z. A figure the schedule could not determine is NaN and fails.
+// the ± pairs), with a cross-term fit model cross_axis_xy|xz (the fit's non-orthogonality, in %),
+// noise_density_x|y|z. A figure the schedule could not determine is NaN and fails.
 struct ParameterEstimates {
   const Calibration* fit = nullptr;  // null: no calibration was attempted
   const PairEstimate* pairs = nullptr;

@@ -10,11 +10,12 @@ namespace tr::sequencer {
 
 namespace {
 
-CalibrationRecord calibrate(const DeviceAnalysis& a, double g_local_mps2, double bandwidth_hz) {
+CalibrationRecord calibrate(const DeviceAnalysis& a, double g_local_mps2, double bandwidth_hz,
+                            config::CalibrationModel model) {
   CalibrationRecord cr;
   cr.pairs = pair_bias_scale(a.segments, g_local_mps2);
   cr.noise = noise_density(a.segments, bandwidth_hz);
-  cr.fit = fit_bias_scale(a.segments, g_local_mps2);
+  cr.fit = fit_calibration(a.segments, g_local_mps2, model);
   if (!cr.fit.fitted) return cr;
   for (const auto& seg : a.segments) {
     std::vector<double> norms;
@@ -38,7 +39,7 @@ void analyse_whole_device(DeviceRecord& d, std::vector<SegmentResult> segments, 
   try {
     d.analysis = analyse_device(std::move(segments), recipe.gravity_mps2, recipe.offset_stops);
     d.analysed = true;
-    d.calibration = calibrate(d.analysis, recipe.gravity_mps2, d.bandwidth_hz);
+    d.calibration = calibrate(d.analysis, recipe.gravity_mps2, d.bandwidth_hz, recipe.calibration.model);
   } catch (const std::exception& e) {
     d.outcome = Outcome::error;
     d.error = e.what();

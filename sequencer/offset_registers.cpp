@@ -80,7 +80,7 @@ void write_and_verify_offsets(const std::vector<OffsetTarget>& targets, hal::Clo
     const auto& segs = d.analysis.segments;
     if (segs.empty() || segs.back().stops.empty()) continue;
     if (!d.calibration || !d.calibration->fit.fitted) {
-      rec.reason = "no six-parameter fit (" + (d.calibration ? d.calibration->fit.reason : std::string("not calibrated")) +
+      rec.reason = "no calibration fit (" + (d.calibration ? d.calibration->fit.reason : std::string("not calibrated")) +
                    "): the eq. 2 offsets hold b + (s-1)*g, not the bias, so nothing was written";
       d.offset_registers = rec;
       continue;

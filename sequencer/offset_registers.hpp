@@ -2,7 +2,7 @@
 // The paper's conclusion made a step of the run: write each MPU-9250's bias into its accelerometer
 // offset registers, then re-capture to show the correction took.
 //
-// What is written is the FITTED bias (calibration.bias_mps2 of the six-parameter fit), not the
+// What is written is the FITTED bias (calibration.bias_mps2 of the calibration fit), not the
 // eq. 2 offsets: those estimate b + (s − 1)·g, so a part with a 1 % scale error would be left
 // reading ≈ −0.1 m/s² at 0 g. Two verifications follow the write:
 //   - `verify`: a re-capture at the schedule's last stop (where the table stands): the write took.

@@ -69,7 +69,7 @@ struct OffsetRegisterRecord {
   std::optional<OffsetVerification> verify;  // when written
   // What was asked and what the register holds (when written): the fitted bias, and the correction
   // actually programmed after the register's rounding (a reader compares the two), m/s².
-  std::string bias_source;  // "calibration" (the six-parameter fit)
+  std::string bias_source;  // "calibration" (the calibration fit, any model)
   Eigen::Vector3d bias_mps2 = Eigen::Vector3d::Zero();
   Eigen::Vector3d written_mps2 = Eigen::Vector3d::Zero();
   double lsb_mps2 = 0;

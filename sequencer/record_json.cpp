@@ -87,7 +87,7 @@ void pairs_and_noise(json& j, const CalibrationRecord& cr) {
 
 json calibration_json(const CalibrationRecord& cr) {
   const Calibration& c = cr.fit;
-  json j = {{"model", "bias+scale"}, {"fitted", c.fitted}};
+  json j = {{"model", config::to_string(c.model)}, {"fitted", c.fitted}};
   if (!c.fitted) {
     j["reason"] = c.reason;
     pairs_and_noise(j, cr);
@@ -97,6 +97,10 @@ json calibration_json(const CalibrationRecord& cr) {
   j["bias_u_mps2"] = vec3(c.bias_u_mps2);
   j["scale_factor"] = vec3(c.scale_factor);
   j["scale_factor_u"] = vec3(c.scale_u);
+  if (config::has_cross_terms(c.model)) {
+    j["cross_axis_pct"] = {{"xy", 100 * c.cross_axis[0]}, {"xz", 100 * c.cross_axis[1]}};
+    j["cross_axis_u_pct"] = {{"xy", 100 * c.cross_axis_u[0]}, {"xz", 100 * c.cross_axis_u[1]}};
+  }
   j["residual_std_mps2"] = c.residual_std_mps2;
   j["iterations"] = c.iterations;
   pairs_and_noise(j, cr);

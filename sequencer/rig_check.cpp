@@ -23,13 +23,13 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-// A stop mean corrected to the specific force: (m − b) ./ s with the fitted bias AND scale. A
-// scale error left in would fake an angle error of up to (sᵢ − sⱼ)/2 rad (1.7 deg for +3 %/−3 %).
+// A stop mean corrected to the specific force by the full fitted model (calibrated_force: bias,
+// scale and, with the default model, the axes' non-orthogonality). A scale error left in would fake
+// an angle error of up to (sᵢ − sⱼ)/2 rad (1.7 deg for +3 %/−3 %), a non-orthogonality c up to c/2.
 // Without a fit (a partial schedule), only the eq. 2 offsets are removed.
 Eigen::Vector3d calibrated(const DeviceRecord& d, const Eigen::Vector3d& m) {
   if (d.calibration && d.calibration->fit.fitted) {
-    const Calibration& c = d.calibration->fit;
-    return (m - c.bias_mps2).cwiseQuotient(c.scale_factor);
+    return calibrated_force(d.calibration->fit, m);
   }
   return m - d.analysis.offsets_mps2;
 }

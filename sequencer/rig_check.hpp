@@ -15,8 +15,8 @@ namespace tr::sequencer {
 // worth stopping the line for.
 inline constexpr double kDefaultMaxTableAngleErrorDeg = 1.0;
 
-// Angle error per stop = atan2 of the calibrated mean ((m − b) ./ s, bias and scale from the
-// six-parameter fit) in the sweep plane − commanded angle, each DUT's mounting offset (its error at
+// Angle error per stop = atan2 of the calibrated mean (calibrated_force: the full
+// fitted model) in the sweep plane − commanded angle, each DUT's mounting offset (its error at
 // the segment's first stop, reached straight from home) removed, then the median over DUTs. None
 // without an analysed DUT.
 std::optional<RigCheckRecord> check_table_angles(const std::vector<DeviceRecord>& devices,

@@ -32,6 +32,7 @@ ErrorParams error_params(const config::SimDeviceConfig& cfg) {
   p.bias_mps2 = vec(cfg.bias_mps2);
   p.scale_factor = vec(cfg.scale_factor);
   p.misalignment_deg = vec(cfg.misalignment_deg);
+  p.cross_axis_pct = cfg.cross_axis_pct;
   p.noise_ug_per_rthz = cfg.noise_ug_per_rthz.value_or(cfg.model == config::ChipModel::mpu9250
                                                            ? Mpu9250Model::kDefaultNoiseUgPerRtHz
                                                            : Lsm9ds1Model::kDefaultNoiseUgPerRtHz);

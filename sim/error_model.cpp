@@ -31,7 +31,18 @@ ErrorModel::ErrorModel(const ErrorParams& p, uint64_t seed) : p_(p), seed_(seed)
                              Eigen::AngleAxisd(p.misalignment_deg.y() * kDeg, Eigen::Vector3d::UnitY()) *
                              Eigen::AngleAxisd(p.misalignment_deg.x() * kDeg, Eigen::Vector3d::UnitX()))
                                 .toRotationMatrix();
-  sm_ = p.scale_factor.asDiagonal() * m;
+  sm_ = p.scale_factor.asDiagonal() * cross_axis_matrix(p.cross_axis_pct) * m;
+}
+
+Eigen::Matrix3d cross_axis_matrix(const std::array<double, 6>& c) {
+  Eigen::Matrix3d m = Eigen::Matrix3d::Identity();
+  m(0, 1) = c[0] / 100;
+  m(0, 2) = c[1] / 100;
+  m(1, 0) = c[2] / 100;
+  m(1, 2) = c[3] / 100;
+  m(2, 0) = c[4] / 100;
+  m(2, 1) = c[5] / 100;
+  return m;
 }
 
 double ErrorModel::noise_sigma_mps2(double bandwidth_hz) const {

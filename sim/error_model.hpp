@@ -5,7 +5,8 @@
 //
 //   reading = sat(quant(S·M·f + b + n))
 //   f  true specific force in the sensor frame [m/s²]     b  bias [m/s²]
-//   S  diag(scale_factor)                                 M  small rotation from misalignment_deg
+//   S  diag(scale_factor)·(I + C)                         M  small rotation from misalignment_deg
+//   C  cross-axis terms, C_ij = output on axis i per unit specific force along axis j (zero diagonal)
 //   n  white noise, σ = ND[µg/√Hz]·1e-6·9.80665·√ENBW, ENBW = π/2·BW (first-order low-pass: the
 //      equivalent noise bandwidth of a single pole at -3 dB frequency BW is π/2 times BW)
 //   quant: round to the range's LSB;  sat: int16 clamp (the output register's full scale)
@@ -26,6 +27,7 @@ struct ErrorParams {
   Eigen::Vector3d bias_mps2 = Eigen::Vector3d::Zero();
   Eigen::Vector3d scale_factor = Eigen::Vector3d::Ones();
   Eigen::Vector3d misalignment_deg = Eigen::Vector3d::Zero();  // rotation about x, then y, then z
+  std::array<double, 6> cross_axis_pct{0, 0, 0, 0, 0, 0};  // C_ij in %, order xy, xz, yx, yz, zx, zy
   double noise_ug_per_rthz = 0;
 };
 
@@ -42,7 +44,7 @@ class ErrorModel {
   ErrorModel(const ErrorParams& p, uint64_t seed);
 
   const ErrorParams& params() const { return p_; }
-  // S·M, the deterministic part of the sensing matrix.
+  // S·M = diag(s)·(I + C)·M, the deterministic part of the sensing matrix.
   const Eigen::Matrix3d& sensing_matrix() const { return sm_; }
   // Per-axis noise σ [m/s²] behind a filter of -3 dB bandwidth `bandwidth_hz`.
   double noise_sigma_mps2(double bandwidth_hz) const;
@@ -54,6 +56,9 @@ class ErrorModel {
   Eigen::Matrix3d sm_;
   uint64_t seed_;
 };
+
+// I + C from cross_axis_pct (percent, order xy, xz, yx, yz, zx, zy).
+Eigen::Matrix3d cross_axis_matrix(const std::array<double, 6>& cross_axis_pct);
 
 // Round to the nearest LSB and clamp to int16, as the chip's output register does.
 std::array<int16_t, 3> quantize(const Eigen::Vector3d& a_mps2, double mps2_per_lsb);

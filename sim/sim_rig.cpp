@@ -41,6 +41,8 @@ config::SimDeviceConfig typical_device(const config::DeviceSpec& spec, uint64_t 
     d.scale_factor[a] = 1.0 + 0.005 * uniform(seed, k, 3 + a);
     d.misalignment_deg[a] = 0.2 * uniform(seed, k, 6 + a);
   }
+  // Cross-axis terms within ±0.25 % each, so the non-orthogonality stays within ±0.5 %.
+  for (unsigned c = 0; c < 6; ++c) d.cross_axis_pct[c] = 0.25 * uniform(seed, k, 9 + c);
   return d;
 }
 

@@ -57,7 +57,8 @@ class SimRig {
 
 // Datasheet-typical errors for a device the recipe names but the rig does not describe: biases
 // within half the zero-g initial tolerance (MPU-9250 ±60 mg X/Y, ±80 mg Z; LSM9DS1 ±90 mg),
-// sensitivity within ±0.5 %, misalignment within ±0.2 deg — drawn deterministically from the seed.
+// sensitivity within ±0.5 %, misalignment within ±0.2 deg, cross-axis terms within ±0.25 % each
+// (non-orthogonality within ±0.5 %) — drawn deterministically from the seed.
 config::SimDeviceConfig typical_device(const config::DeviceSpec& spec, uint64_t seed, unsigned index);
 
 }  // namespace tr::sim

@@ -184,7 +184,7 @@ TEST(RecipeParser, UnknownKeysAtEveryLevelWithDidYouMean) {
   auto issues = issues_of([&] { parse_recipe(j, "r.json"); });
   EXPECT_EQ(issues, (std::vector<PointerMessage>{
                         {"/colour", "unknown key; expected one of \"$schema\", \"name\", \"devices\", \"gravity_mps2\", "
-                                    "\"segments\", \"capture\", \"limits\", \"spec\" or \"offset_stops\""},
+                                    "\"segments\", \"capture\", \"limits\", \"calibration\", \"spec\" or \"offset_stops\""},
                         {"/gravity", "unknown key; did you mean \"gravity_mps2\"?"},
                         {"/segments/0/axs", "unknown key; did you mean \"axis\"?"},
                         {"/limits/g_norm_std_max", "unknown key; did you mean \"g_norm_std_max_mps2\"?"},
@@ -342,4 +342,65 @@ TEST(RecipeParser, SpecMistakesAreNamed) {
     short_vec |= ptr == "/spec/mpu9250/bias_tol_mg";
   }
   EXPECT_TRUE(misspelt && short_vec) << issues[0].first << ": " << issues[0].second << " / " << issues[1].first;
+}
+
+TEST(RecipeParser, CalibrationModelDefaultsToCrossTermsAndParses) {
+  json j = small_recipe();
+  j["segments"] = {{{"axis", "Z"}, {"angles_deg", fifteen_degree_stops()}}, {{"axis", "Y"}, {"angles_deg", fifteen_degree_stops()}}};
+  EXPECT_EQ(parse_recipe(j, "r.json").calibration.model, CalibrationModel::bias_scale_cross);
+  j["calibration"] = {{"model", "bias+scale"}};
+  EXPECT_EQ(parse_recipe(j, "r.json").calibration.model, CalibrationModel::bias_scale);
+  j["calibration"] = {{"model", "bias+scale+cross"}};
+  EXPECT_EQ(parse_recipe(j, "r.json").calibration.model, CalibrationModel::bias_scale_cross);
+  j["spec"] = {{"mpu9250", {{"cross_axis_tol_pct", 1.5}}}};
+  const Recipe r = parse_recipe(j, "r.json");
+  EXPECT_DOUBLE_EQ(*r.spec.mpu9250.cross_axis_tol_pct, 1.5);
+  EXPECT_FALSE(r.spec.lsm9ds1.cross_axis_tol_pct.has_value());
+  j["spec"] = {{"lsm9ds1", {{"cross_axis_tol_pct", 0}}}};
+  EXPECT_EQ(issues_of([&] { parse_recipe(j, "r.json"); }),
+            (std::vector<PointerMessage>{
+                {"/spec/lsm9ds1/cross_axis_tol_pct", "expected a number > 0 and ≤ 20, found 0"}}));
+}
+
+TEST(RecipeParser, NineParameterModelIsRefusedAsUnobservable) {
+  json j = small_recipe();
+  j["segments"] = {{{"axis", "Z"}, {"angles_deg", fifteen_degree_stops()}}, {{"axis", "Y"}, {"angles_deg", fifteen_degree_stops()}}};
+  j["calibration"] = {{"model", "bias+scale+cross+yz"}};
+  const auto issues = issues_of([&] { parse_recipe(j, "r.json"); });
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0].first, "/calibration/model");
+  EXPECT_NE(issues[0].second.find("f_y·f_z = 0 at every stop"), std::string::npos) << issues[0].second;
+  EXPECT_NE(issues[0].second.find("9 parameters"), std::string::npos) << issues[0].second;
+  j["calibration"] = {{"model", "full"}};
+  EXPECT_EQ(issues_of([&] { parse_recipe(j, "r.json"); })[0].first, "/calibration/model");
+  j["calibration"] = {{"modle", "bias+scale"}};
+  EXPECT_EQ(issues_of([&] { parse_recipe(j, "r.json"); })[0].second, "unknown key; did you mean \"model\"?");
+}
+
+TEST(RecipeParser, CrossTermModelNeedsStopsBetweenTheAxes) {
+  // Z and Y sweeps at multiples of 90° only: f_x·f_y = f_x·f_z = 0 at every stop.
+  json j = small_recipe();
+  j["segments"] = {{{"axis", "Z"}, {"angles_deg", {0, 90, 180, 270, 360, 450}}},
+                   {{"axis", "Y"}, {"angles_deg", {0, 90, 180, 270, 360, 450}}}};
+  // The default model falls back to six parameters on such a schedule; asked for, it is an error.
+  EXPECT_EQ(parse_recipe(j, "r.json").calibration.model, CalibrationModel::bias_scale);
+  j["calibration"] = {{"model", "bias+scale+cross"}};
+  auto issues = issues_of([&] { parse_recipe(j, "r.json"); });
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0].first, "/calibration/model");
+  EXPECT_NE(issues[0].second.find("the Z sweep has no stop at least 10°"), std::string::npos) << issues[0].second;
+  EXPECT_NE(issues[0].second.find("the Y sweep has no stop"), std::string::npos) << issues[0].second;
+  EXPECT_NE(issues[0].second.find("\"bias+scale\""), std::string::npos) << issues[0].second;
+  j["calibration"] = {{"model", "bias+scale"}};
+  EXPECT_NO_THROW(parse_recipe(j, "r.json"));
+  // One plane only: no fit at all, which the report explains; not a recipe error.
+  j = small_recipe();
+  EXPECT_NO_THROW(parse_recipe(j, "r.json"));
+  // Off-axis stops in both sweeps but too few stops for 8 parameters.
+  j["segments"] = {{{"axis", "Z"}, {"angles_deg", {0, 45, 90, 180}}}, {{"axis", "Y"}, {"angles_deg", {0, 45, 90, 180}}}};
+  j["calibration"] = {{"model", "bias+scale+cross"}};
+  issues = issues_of([&] { parse_recipe(j, "r.json"); });
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0].first, "/calibration/model");
+  EXPECT_NE(issues[0].second.find("8 stops for 8 parameters (needs at least 10)"), std::string::npos) << issues[0].second;
 }

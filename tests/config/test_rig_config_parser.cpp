@@ -89,6 +89,7 @@ TEST(RigConfig, SimOptionalDeviceKeysAndTunables) {
     "kind": "sim", "seed": 18446744073709551615,
     "devices": [{"bus": "i2c-1", "address": "0x68", "model": "mpu9250", "bias_mps2": [0, 0, 0],
                  "scale_factor": [1.01, 0.99, 1], "noise_ug_per_rthz": 300, "misalignment_deg": [0.5, -0.2, 0],
+                 "cross_axis_pct": {"xy": 1.5, "zx": -2},
                  "absent": true, "who_am_i": "0x73"},
                 {"bus": "i2c-1", "address": "0x69", "model": "mpu9250", "who_am_i": 113}],
     "sim": {"initial_angle_deg": -10, "backlash_deg": 0, "home_switch_width_deg": 2, "ringing_deg": 0, "ringing_tau_s": 0.2}
@@ -98,6 +99,8 @@ TEST(RigConfig, SimOptionalDeviceKeysAndTunables) {
   EXPECT_EQ(d.scale_factor, (std::array<double, 3>{1.01, 0.99, 1}));
   EXPECT_DOUBLE_EQ(*d.noise_ug_per_rthz, 300);
   EXPECT_EQ(d.misalignment_deg, (std::array<double, 3>{0.5, -0.2, 0}));
+  EXPECT_EQ(d.cross_axis_pct, (std::array<double, 6>{1.5, 0, 0, 0, -2, 0}));  // xy, xz, yx, yz, zx, zy
+  EXPECT_EQ(rig.sim.devices[1].cross_axis_pct, (std::array<double, 6>{0, 0, 0, 0, 0, 0}));
   EXPECT_TRUE(d.absent);
   EXPECT_EQ(*d.who_am_i, 0x73);
   EXPECT_EQ(*rig.sim.devices[1].who_am_i, 113);
@@ -361,4 +364,22 @@ TEST(RigConfigParser, AGpioLineCanDoOneJobOnly) {
   }
   j["flip"]["home"]["offset"] = 19;
   EXPECT_NO_THROW(tr::config::parse_rig_config(j, "rig.json"));
+}
+
+TEST(RigConfig, SimCrossAxisTermsAreCheckedPerKey) {
+  const auto issues = issues_of([] {
+    parse_rig_config(json::parse(R"({"kind": "sim", "devices": [{"bus": "i2c-1", "address": "0x68", "model": "mpu9250",
+                                     "cross_axis_pct": {"xy": 25, "yz": "1", "xx": 1}}]})"),
+                     "s.json");
+  });
+  EXPECT_EQ(issues, (std::vector<PointerMessage>{
+                        {"/devices/0/cross_axis_pct/xx", "unknown key; did you mean \"xy\"?"},
+                        {"/devices/0/cross_axis_pct/xy", "expected a number ≥ -20 and ≤ 20, found 25"},
+                        {"/devices/0/cross_axis_pct/yz", "expected a number ≥ -20 and ≤ 20, found \"1\""},
+                    }));
+  EXPECT_FALSE(issues_of([] {
+                 parse_rig_config(json::parse(R"({"kind": "sim", "devices": [{"bus": "i2c-1", "address": "0x68",
+                                                  "model": "mpu9250", "cross_axis_pct": [1, 2]}]})"),
+                                  "s.json");
+               }).empty());
 }

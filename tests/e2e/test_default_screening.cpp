@@ -28,7 +28,7 @@ TEST_F(DefaultScreening, EightTypicalDutsPass) {
   for (const auto& d : run_->report.devices) {
     EXPECT_EQ(d.outcome, sequencer::Outcome::pass) << d.spec.id << " " << d.error;
     // 2 paper checks per segment, and bias, sensitivity and noise density per axis.
-    EXPECT_EQ(d.checks.size(), 4u + 9u);
+    EXPECT_EQ(d.checks.size(), 4u + 11u);  // with cross_axis_xy, cross_axis_xz
     // Typical biases of tens of mg are clearly visible before correction; after eq. 3 what is
     // left is the scale and misalignment the offsets cannot remove (eq. 2 folds (s-1)·g into the
     // offset), well inside the limit.

@@ -72,7 +72,7 @@ TEST(ParameterChecks, PartsAtTheEdgeOfTolerancePassEverything) {
     for (const auto& d : run.report.devices) {
       EXPECT_EQ(d.outcome, sequencer::Outcome::pass) << d.spec.id << " corner " << corner << "\n" << messages(d);
       EXPECT_TRUE(failed(d).empty());
-      EXPECT_EQ(d.checks.size(), 2u * 2u + 9u);  // 2 paper checks per segment, 9 parameter checks
+      EXPECT_EQ(d.checks.size(), 2u * 2u + 11u);  // 2 paper checks per segment, 11 parameter checks
       // The fit recovers what was simulated.
       EXPECT_NEAR(check(d, "bias_z").value, (d.spec.model == config::ChipModel::mpu9250 ? mpu : lsm).bias_mps2[2], 2e-3);
     }

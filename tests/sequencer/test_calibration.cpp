@@ -1,6 +1,8 @@
-// The six-parameter fit recovers bias and scale that eq. 2 cannot tell apart.
+// The calibration fit recovers bias and scale that eq. 2 cannot tell apart, and with cross terms
+// the non-orthogonality of the x–y and x–z sensing axes.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -124,4 +126,144 @@ TEST(Calibration, NoiseDensityIsTheStopSpreadOverTheFirstOrderNoiseBandwidth) {
   EXPECT_NEAR(n.density_u_ug_rthz.x(), 0, 1e-9);
   EXPECT_EQ(n.stops, 48);
   EXPECT_FALSE(noise_density(segs, 0).determined);
+}
+
+// ---- The eight-parameter model: bias, scale and the x–y, x–z non-orthogonality ----
+
+namespace {
+
+// I + C from C_ij in % (order xy, xz, yx, yz, zx, zy), as the sim's error model builds it.
+Eigen::Matrix3d one_plus_c(const std::array<double, 6>& c) {
+  Eigen::Matrix3d m = Eigen::Matrix3d::Identity();
+  m(0, 1) = c[0] / 100, m(0, 2) = c[1] / 100, m(1, 0) = c[2] / 100;
+  m(1, 2) = c[3] / 100, m(2, 0) = c[4] / 100, m(2, 1) = c[5] / 100;
+  return m;
+}
+
+// Stops of a Z and a Y sweep read through m = A·f + b (+ Gaussian-ish noise from a seeded LCG).
+std::vector<SegmentResult> sweep_a(const Eigen::Matrix3d& a, const Eigen::Vector3d& b, double noise = 0,
+                                   uint64_t seed = 1) {
+  std::vector<SegmentResult> segs;
+  uint64_t x = seed * 6364136223846793005ull + 1442695040888963407ull;
+  auto gauss = [&x] {
+    double s = 0;  // Irwin–Hall: 12 uniforms − 6, σ = 1
+    for (int i = 0; i < 12; ++i) {
+      x = x * 6364136223846793005ull + 1442695040888963407ull;
+      s += static_cast<double>(x >> 11) / 9007199254740992.0;
+    }
+    return s - 6;
+  };
+  for (auto ax : {SweepAxis::Z, SweepAxis::Y}) {
+    SegmentResult seg;
+    seg.axis = ax;
+    for (int i = 0; i < 24; ++i) {
+      const double t = 15.0 * i * std::numbers::pi / 180;
+      const Eigen::Vector3d f =
+          ax == SweepAxis::Z ? Eigen::Vector3d(std::cos(t), std::sin(t), 0) : Eigen::Vector3d(std::cos(t), 0, std::sin(t));
+      StopResult st;
+      st.angle_deg = 15.0 * i;
+      st.mean_mps2 = a * f * kG + b;
+      for (int k = 0; k < 3; ++k) st.mean_mps2[k] += noise * gauss();
+      seg.stops.push_back(st);
+    }
+    segs.push_back(seg);
+  }
+  return segs;
+}
+
+// The true non-orthogonality (cosine between sensing directions i and j) and row lengths of A.
+double cosine(const Eigen::Matrix3d& a, int i, int j) { return a.row(i).dot(a.row(j)) / (a.row(i).norm() * a.row(j).norm()); }
+
+}  // namespace
+
+TEST(CalibrationCross, RecoversNonOrthogonalityBiasAndScaleExactlyWithoutNoise) {
+  const Eigen::Vector3d b(0.34, 0.288, 0.275), s(1.02, 0.985, 1.01);
+  // x–y and x–z terms, and a y–z term the schedule cannot see.
+  const Eigen::Matrix3d a = s.asDiagonal() * one_plus_c({1.5, -0.8, 1.2, 0.0, -0.6, 0.0});
+  const auto c = fit_calibration(sweep_a(a, b), kG, config::CalibrationModel::bias_scale_cross);
+  ASSERT_TRUE(c.fitted) << c.reason;
+  EXPECT_EQ(c.model, config::CalibrationModel::bias_scale_cross);
+  // Exact up to the second-order shift from holding K_yz = 0 (here cos_yz = C_yx·C_zx = −7e-5).
+  EXPECT_NEAR(c.cross_axis[0], cosine(a, 0, 1), 2e-6);  // ≈ C_xy + C_yx = 2.7 %
+  EXPECT_NEAR(c.cross_axis[1], cosine(a, 0, 2), 2e-6);  // ≈ C_xz + C_zx = −1.4 %
+  EXPECT_NEAR(c.cross_axis[0], 0.027, 5e-4);
+  EXPECT_NEAR(c.cross_axis[1], -0.014, 5e-4);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(c.bias_mps2[k], b[k], 1e-9);
+    EXPECT_NEAR(c.scale_factor[k], a.row(k).norm(), 2e-8);  // the sensing direction's length
+  }
+  EXPECT_LT(c.residual_std_mps2, 1e-9);
+  // The one map from a raw mean to the calibrated force gives |f| = g for any f in the swept planes.
+  const Eigen::Vector3d f = Eigen::Vector3d(0.6, 0.8, 0) * kG;
+  EXPECT_NEAR(calibrated_g_norm(c, a * f + b), kG, 1e-9);
+  EXPECT_NEAR(calibrated_force(c, a * f + b).norm(), kG, 1e-9);
+}
+
+TEST(CalibrationCross, TheYZTermIsNotObservableAndChangesTheOthersOnlyAtSecondOrder) {
+  const Eigen::Vector3d b(0.1, -0.2, 0.05), s(1, 1, 1);
+  const Eigen::Matrix3d a = one_plus_c({1.0, 1.0, 0, 2.0, 0, 2.0});  // y–z non-orthogonality 4 %
+  const auto c = fit_calibration(sweep_a(a, b), kG, config::CalibrationModel::bias_scale_cross);
+  ASSERT_TRUE(c.fitted) << c.reason;
+  EXPECT_LT(c.residual_std_mps2, 1e-9);  // fits exactly: |g| cannot tell the y–z term
+  // Second order: shifted by ≈ K_yz·K_xz = 4 % · 1 % = 4e-4, against first-order terms of 1e-2.
+  EXPECT_NEAR(c.cross_axis[0], cosine(a, 0, 1), 6e-4);
+  EXPECT_NEAR(c.cross_axis[1], cosine(a, 0, 2), 6e-4);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(c.bias_mps2[k], b[k], 1e-9);
+  const auto nine = fit_calibration(sweep_a(a, b), kG, config::CalibrationModel::bias_scale_cross_yz);
+  EXPECT_FALSE(nine.fitted);
+  EXPECT_NE(nine.reason.find("not observable"), std::string::npos) << nine.reason;
+}
+
+TEST(CalibrationCross, SixParameterFitCannotAbsorbCrossTermsTheEightParameterFitDoes) {
+  // The audit: ±2 % cross terms with exact scale raise the six-parameter residual many times over.
+  const Eigen::Vector3d b(0.2, -0.1, 0.3);
+  const Eigen::Matrix3d a = one_plus_c({2, -2, 2, 0, -2, 0});
+  const double noise = 0.002;
+  const auto six = fit_calibration(sweep_a(a, b, noise, 7), kG, config::CalibrationModel::bias_scale);
+  const auto eight = fit_calibration(sweep_a(a, b, noise, 7), kG, config::CalibrationModel::bias_scale_cross);
+  ASSERT_TRUE(eight.fitted) << eight.reason;
+  EXPECT_GT(six.residual_std_mps2, 20 * eight.residual_std_mps2);
+  EXPECT_NEAR(eight.residual_std_mps2, noise, 0.5 * noise);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_GT(eight.cross_axis_u[k], 0);
+    EXPECT_NEAR(eight.cross_axis[k], cosine(a, 0, k + 1), 3 * eight.cross_axis_u[k]);
+  }
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(eight.bias_mps2[k], b[k], 3 * eight.bias_u_mps2[k]);
+    EXPECT_NEAR(eight.scale_factor[k], a.row(k).norm(), 3 * eight.scale_u[k]);
+  }
+}
+
+TEST(CalibrationCross, CoverageOfTwoUOverFiftySeeds) {
+  // The covariance's u means what it says: the true non-orthogonality lies within 2u of the fitted
+  // one in ≈ 95 % of noisy fits (≥ 85 % demanded over 60 seeds × 2 terms).
+  int inside = 0, total = 0;
+  for (uint64_t seed = 1; seed <= 60; ++seed) {
+    const double c1 = 0.018 * std::sin(1.3 * double(seed)), c2 = -0.018 * std::cos(0.7 * double(seed));
+    const Eigen::Matrix3d a = Eigen::Vector3d(1.01, 0.99, 1.0).asDiagonal() *
+                              one_plus_c({100 * c1, 100 * c2, 100 * c1 / 2, 0.5, -100 * c2 / 3, 0});
+    const auto c = fit_calibration(sweep_a(a, {0.1, 0.2, -0.3}, 0.003, seed), kG,
+                                   config::CalibrationModel::bias_scale_cross);
+    ASSERT_TRUE(c.fitted) << c.reason;
+    for (int k = 0; k < 2; ++k) {
+      ++total;
+      inside += std::abs(c.cross_axis[k] - cosine(a, 0, k + 1)) <= 2 * c.cross_axis_u[k];
+    }
+  }
+  EXPECT_GE(inside, 0.85 * total) << inside << " of " << total;
+}
+
+TEST(CalibrationCross, NeedsStopsOffTheAxes) {
+  // Stops at multiples of 90° only: f_x·f_y = f_x·f_z = 0 at every stop, so neither term is seen.
+  auto segs = sweep_a(Eigen::Matrix3d::Identity(), {0, 0, 0}, 0.002);
+  for (auto& seg : segs) {
+    std::vector<StopResult> keep;
+    for (const auto& st : seg.stops)
+      if (std::fmod(st.angle_deg, 90.0) == 0) keep.push_back(st);
+    seg.stops = keep;
+  }
+  segs[0].stops.push_back(segs[0].stops[0]);  // 10 stops, enough for 8 parameters by count
+  segs[1].stops.push_back(segs[1].stops[1]);
+  const auto c = fit_calibration(segs, kG, config::CalibrationModel::bias_scale_cross);
+  EXPECT_FALSE(c.fitted);
 }

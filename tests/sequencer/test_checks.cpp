@@ -93,6 +93,7 @@ TEST(ParameterChecks, TwoSidedLimitsFromTheSpecTableAndNaNFails) {
   fit.bias_u_mps2 = {1e-4, 1e-4, 1e-4};
   fit.scale_factor = {1.0, 1.0, 1.0299};  // z: just inside ±3 %, within 2u of the edge
   fit.scale_u = {1e-5, 1e-5, 1e-4};
+  fit.model = tr::config::CalibrationModel::bias_scale;  // no cross terms: no cross_axis_* checks
   tr::sequencer::NoiseEstimate noise;  // not determined: NaN, FAIL
   noise.reason = "the chip's filter bandwidth is not known";
   const tr::sequencer::ParameterEstimates e{&fit, nullptr, &noise};
@@ -123,4 +124,43 @@ TEST(ParameterChecks, TwoSidedLimitsFromTheSpecTableAndNaNFails) {
   const auto t = tr::sequencer::judge_parameters(e, tr::config::ChipModel::mpu9250, tight);
   EXPECT_FALSE(t[0].passed);  // bias_x 0.5 m/s² = 51 mg > 40
   EXPECT_TRUE(t[2].passed);   // bias_y −71 mg within ±80
+}
+
+TEST(ParameterChecks, CrossAxisChecksJudgeTheFittedNonOrthogonality) {
+  tr::sequencer::Calibration fit;
+  fit.model = tr::config::CalibrationModel::bias_scale_cross;
+  fit.fitted = true;
+  fit.bias_u_mps2 = {1e-4, 1e-4, 1e-4};
+  fit.scale_u = {1e-5, 1e-5, 1e-5};
+  fit.cross_axis = {0.0304, -0.0199};  // xy 3.04 % beyond ±2 %; xz −1.99 %, within 2u of the edge
+  fit.cross_axis_u = {1e-4, 1e-4};
+  tr::sequencer::NoiseEstimate noise;
+  const tr::sequencer::ParameterEstimates e{&fit, nullptr, &noise};
+  for (auto model : {tr::config::ChipModel::mpu9250, tr::config::ChipModel::lsm9ds1}) {
+    const auto checks = tr::sequencer::judge_parameters(e, model, {});
+    ASSERT_EQ(checks.size(), 11u);
+    EXPECT_EQ(checks[6].name, "cross_axis_xy");
+    EXPECT_EQ(checks[7].name, "cross_axis_xz");
+    EXPECT_FALSE(checks[6].passed);
+    EXPECT_EQ(checks[6].units, "%");
+    EXPECT_EQ(checks[6].comparison, "in");
+    EXPECT_NEAR(checks[6].value, 3.04, 1e-12);
+    EXPECT_NEAR(checks[6].u, 0.01, 1e-12);
+    EXPECT_EQ((*checks[6].range)[0], -2);
+    EXPECT_EQ(checks[6].message, "cross_axis_xy = +3.04 % (cosine between the x and y sensing axes), limit ±2 % (fit)");
+    EXPECT_TRUE(checks[7].passed);
+    EXPECT_TRUE(checks[7].marginal);
+  }
+  // Per-model override; a fit that was not made fails them with its reason.
+  tr::config::SpecConfig loose;
+  loose.mpu9250.cross_axis_tol_pct = 3.5;
+  EXPECT_TRUE(tr::sequencer::judge_parameters(e, tr::config::ChipModel::mpu9250, loose)[6].passed);
+  EXPECT_FALSE(tr::sequencer::judge_parameters(e, tr::config::ChipModel::lsm9ds1, loose)[6].passed);
+  fit.fitted = false;
+  fit.reason = "did not converge in 100 iterations";
+  const auto nf = tr::sequencer::judge_parameters(e, tr::config::ChipModel::mpu9250, {});
+  EXPECT_FALSE(nf[6].passed);
+  EXPECT_EQ(nf[6].message, "cross_axis_xy not determined (fit): did not converge in 100 iterations");
+  // One sweep plane: left out with bias and sensitivity.
+  EXPECT_EQ(tr::sequencer::judge_parameters(e, tr::config::ChipModel::mpu9250, {}, false).size(), 3u);
 }
