@@ -72,7 +72,7 @@ TEST(Cli, DefaultScreeningRunAndAnalyzeAgree) {
   {
     std::ifstream jx(dir / "junit.xml");
     const std::string x{std::istreambuf_iterator<char>(jx), {}};
-    EXPECT_NE(x.find("tests=\"104\" failures=\"0\" errors=\"0\""), std::string::npos) << x.substr(0, 300);
+    EXPECT_NE(x.find("tests=\"120\" failures=\"0\" errors=\"0\""), std::string::npos) << x.substr(0, 300);
   }
   int pass_lines = 0;
   for (size_t p = r.out.find("  PASS  "); p != std::string::npos; p = r.out.find("  PASS  ", p + 1)) ++pass_lines;  // verdict lines, not the outcome line

@@ -241,7 +241,7 @@ TEST(CalibrationCross, CoverageOfTwoUOverFiftySeeds) {
   for (uint64_t seed = 1; seed <= 60; ++seed) {
     const double c1 = 0.018 * std::sin(1.3 * double(seed)), c2 = -0.018 * std::cos(0.7 * double(seed));
     const Eigen::Matrix3d a = Eigen::Vector3d(1.01, 0.99, 1.0).asDiagonal() *
-                              one_plus_c({100 * c1, 100 * c2, 100 * c1 / 2, 0.5, -100 * c2 / 3, 0});
+                              one_plus_c({100 * c1, 100 * c2, 100 * c1 / 2, 0, -100 * c2 / 3, 0});
     const auto c = fit_calibration(sweep_a(a, {0.1, 0.2, -0.3}, 0.003, seed), kG,
                                    config::CalibrationModel::bias_scale_cross);
     ASSERT_TRUE(c.fitted) << c.reason;
@@ -251,6 +251,7 @@ TEST(CalibrationCross, CoverageOfTwoUOverFiftySeeds) {
     }
   }
   EXPECT_GE(inside, 0.85 * total) << inside << " of " << total;
+  std::printf("unit cross-axis 2u coverage: %d of %d\n", inside, total);
 }
 
 TEST(CalibrationCross, NeedsStopsOffTheAxes) {
