@@ -143,7 +143,8 @@ void check_calibration_model(const json& j, Issues& issues, Recipe& recipe) {
   const bool written = j.is_object() && j.contains("calibration") && j["calibration"].is_object() &&
                        j["calibration"].contains("model");
   const std::string ptr = "/calibration/model";
-  const std::string name = "\"" + to_string(model) + "\"";
+  std::string name = "\"";
+  name.append(to_string(model)).append("\"");
   if (model == CalibrationModel::bias_scale_cross_yz) {
     issues.add(ptr, name + " (9 parameters) cannot be determined by any schedule a recipe holds: in the Z sweep "
                            "gravity lies in the x–y plane and in the Y sweep in the x–z plane, so f_y·f_z = 0 at "
@@ -163,10 +164,15 @@ void check_calibration_model(const json& j, Issues& issues, Recipe& recipe) {
   for (const Segment* seg : {z, y}) {
     bool any = false;
     for (double a : seg->angles_deg) any = any || off_axis(a);
-    if (!any)
-      why.push_back(std::string("the ") + to_char(seg->axis) + " sweep has no stop at least " +
-                    format_number(kCrossMinOffAxisDeg) + "° from every multiple of 90° (the " +
-                    (seg->axis == SweepAxis::Z ? "x–y" : "x–z") + " term needs gravity between two axes)");
+    if (any) continue;
+    // Built by appending: GCC 12 at -O3 warns (-Wrestrict, a false positive) on chains of
+    // std::string + char.
+    std::string w = "the ";
+    w.push_back(to_char(seg->axis));
+    w.append(" sweep has no stop at least ").append(format_number(kCrossMinOffAxisDeg));
+    w.append("° from every multiple of 90° (the ").append(seg->axis == SweepAxis::Z ? "x–y" : "x–z");
+    w.append(" term needs gravity between two axes)");
+    why.push_back(std::move(w));
   }
   const std::size_t need = static_cast<std::size_t>(parameter_count(model)) + 2;
   if (stops < need)
@@ -178,7 +184,7 @@ void check_calibration_model(const json& j, Issues& issues, Recipe& recipe) {
     return;
   }
   std::string msg = name + " cannot be determined by this schedule: ";
-  for (std::size_t k = 0; k < why.size(); ++k) msg += (k ? "; " : "") + why[k];
+  for (std::size_t k = 0; k < why.size(); ++k) msg.append(k ? "; " : "").append(why[k]);
   issues.add(ptr, msg + "; use \"calibration\": {\"model\": \"bias+scale\"} or add such stops");
 }
 
