@@ -47,6 +47,20 @@ TEST(Cli, InvalidRecipeExitsTwoNamingFilePointerAndExpectationAndMovesNothing) {
   EXPECT_FALSE(std::filesystem::exists(dir / "out" / "capture.csv"));
 }
 
+TEST(Cli, NineParameterCalibrationIsInvalidInputWithTheReason) {
+  auto dir = e2e::fresh_dir("cli-nine");
+  {
+    auto j = e2e::read_json(e2e::fixture("recipes/paper_procedure.json"));
+    j["calibration"] = {{"model", "bias+scale+cross+yz"}};
+    std::ofstream(dir / "nine.json") << j.dump(2);
+  }
+  const auto v = tumblerig("validate " + q((dir / "nine.json").string()));
+  EXPECT_EQ(v.code, 2) << v.out;
+  EXPECT_NE(v.out.find("nine.json: /calibration/model: \"bias+scale+cross+yz\" (9 parameters) cannot be determined"),
+            std::string::npos) << v.out;
+  EXPECT_NE(v.out.find("f_y·f_z = 0 at every stop"), std::string::npos) << v.out;
+}
+
 TEST(Cli, MissingRecipeFileIsInvalidInput) {
   const auto r = tumblerig("validate /nonexistent/recipe.json");
   EXPECT_EQ(r.code, 2);

@@ -77,6 +77,12 @@ TEST(CrossAxis, ThreePercentXYFailsCrossAxisXYOnly) {
   const auto& dm = run.report.devices[0];
   const auto& dl = run.report.devices[1];
   EXPECT_EQ(dm.outcome, sequencer::Outcome::fail);
+  EXPECT_EQ(run.report.outcome, sequencer::Outcome::fail);  // not a rig ERROR
+  // The rig check corrects each DUT by its full model: the 3 % part fakes no table error (by
+  // (m − b) ./ s alone it would read up to c/2 rad = 0.86° off).
+  ASSERT_TRUE(run.report.rig_check);
+  EXPECT_TRUE(run.report.rig_check->passed);
+  EXPECT_LT(run.report.rig_check->max_abs_error_deg, 0.1);
   EXPECT_EQ(failed(dm), (std::set<std::string>{"cross_axis_xy"})) << messages(dm);
   EXPECT_EQ(failed(dl), (std::set<std::string>{"cross_axis_xz"})) << messages(dl);
   const auto& c = check(dm, "cross_axis_xy");
