@@ -5,7 +5,8 @@
 // how the fixtures' limits were derived (README, "Limits of the paper's checks").
 //   tumblerig_population [RECIPE] [--parts N] [--corners] [--seed S]
 // --corners: instead of uniform draws, every corner of the tolerance box (bias and scale at 99 % of
-// ±tol on each axis, every sign: 64 parts per model), the worst an in-spec part can be.
+// ±tol on each axis, every sign: 64 parts per model), the worst an in-spec part can be. Uniform draws
+// also get cross-axis terms within ±tol/2 each (non-orthogonality within ±tol); corners get none.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -98,6 +99,13 @@ int main(int argc, char** argv) {
         d.scale_factor[k] = 1 + us * ds.sensitivity_tol_pct.value[k] / 100;
         d.misalignment_deg[k] = 0.2 * uniform(seed, draw++);
       }
+      // Cross-axis terms C_ij within ±tol/2 each, so every pair's non-orthogonality (≈ C_ij + C_ji)
+      // lies within the datasheet's ±tol. Their own stream (draw index 2^32 + ...), so the bias and
+      // scale draws are those of a run without them. None in --corners.
+      if (!corners)
+        for (int c = 0; c < 6; ++c)
+          d.cross_axis_pct[c] = 0.5 * ds.cross_axis_pct.value[0] *
+                                uniform(seed, (uint64_t{1} << 32) + 6 * static_cast<uint64_t>(idx) + c);
       rig.sim.devices.push_back(d);
     }
     auto r = recipe;
