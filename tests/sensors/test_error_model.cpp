@@ -48,6 +48,22 @@ TEST(ErrorModel, ScaleMisalignmentBias) {
   EXPECT_NEAR(a.z(), -0.5, 1e-12);
 }
 
+TEST(ErrorModel, CrossAxisTermsAreOutputOnIPerForceAlongJ) {
+  sim::ErrorParams p;
+  p.scale_factor = {2, 1, 1};
+  p.cross_axis_pct = {3, 0, 0, 0, -1, 0};  // xy 3 %, zx −1 %
+  const sim::ErrorModel m(p, 1);
+  // S = diag(s)·(I + C): a force along y shows on x as s_x·C_xy; along x on z as s_z·C_zx.
+  const Eigen::Vector3d ay = m.sense(Eigen::Vector3d(0, 1, 0), 0, 0);
+  EXPECT_NEAR(ay.x(), 2 * 0.03, 1e-12);
+  EXPECT_NEAR(ay.y(), 1.0, 1e-12);
+  EXPECT_NEAR(ay.z(), 0.0, 1e-12);
+  const Eigen::Vector3d ax = m.sense(Eigen::Vector3d(1, 0, 0), 0, 0);
+  EXPECT_NEAR(ax.x(), 2.0, 1e-12);
+  EXPECT_NEAR(ax.z(), -0.01, 1e-12);
+  EXPECT_NEAR(m.sensing_matrix()(0, 1), 0.06, 1e-12);
+}
+
 TEST(ErrorModel, NoiseIsPerSampleIndexNotPerCall) {
   sim::ErrorParams p;
   p.noise_ug_per_rthz = 300;
