@@ -15,11 +15,11 @@ namespace tr::sequencer {
 // worth stopping the line for.
 inline constexpr double kDefaultMaxTableAngleErrorDeg = 1.0;
 
-// Angle error per stop = atan2 of the calibrated mean ((m − b) ./ s, bias and scale from the
-// six-parameter fit) in the sweep plane − commanded angle, each DUT's mounting offset (its error at
-// the segment's first stop, reached straight from home) removed, then the median over DUTs. A DUT
-// that failed stuck_* or saturation_* is left out (its axis does not show where gravity points).
-// None without an analysed DUT.
+// Angle error per stop = atan2 of the calibrated mean (calibrated_force: the full fitted model) in
+// the sweep plane − commanded angle, each DUT's mounting offset (its error at the segment's first
+// stop, reached straight from home) removed, then the median over DUTs. A DUT that failed stuck_*
+// or saturation_*, or whose fit left |g| far from flat, is left out (its axes do not show where
+// gravity points). None without an analysed DUT.
 std::optional<RigCheckRecord> check_table_angles(const std::vector<DeviceRecord>& devices,
                                                  double limit_deg = kDefaultMaxTableAngleErrorDeg);
 

@@ -5,7 +5,8 @@
 // how the fixtures' limits were derived (README, "Limits of the paper's checks").
 //   tumblerig_population [RECIPE] [--parts N] [--corners] [--seed S]
 // --corners: instead of uniform draws, every corner of the tolerance box (bias and scale at 99 % of
-// ±tol on each axis, every sign: 64 parts per model), the worst an in-spec part can be.
+// ±tol on each axis, every sign: 64 parts per model), the worst an in-spec part can be. Uniform draws
+// also get cross-axis terms within ±tol/2 each (non-orthogonality within ±tol); corners get none.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

@@ -47,6 +47,20 @@ TEST(Cli, InvalidRecipeExitsTwoNamingFilePointerAndExpectationAndMovesNothing) {
   EXPECT_FALSE(std::filesystem::exists(dir / "out" / "capture.csv"));
 }
 
+TEST(Cli, NineParameterCalibrationIsInvalidInputWithTheReason) {
+  auto dir = e2e::fresh_dir("cli-nine");
+  {
+    auto j = e2e::read_json(e2e::fixture("recipes/paper_procedure.json"));
+    j["calibration"] = {{"model", "bias+scale+cross+yz"}};
+    std::ofstream(dir / "nine.json") << j.dump(2);
+  }
+  const auto v = tumblerig("validate " + q((dir / "nine.json").string()));
+  EXPECT_EQ(v.code, 2) << v.out;
+  EXPECT_NE(v.out.find("nine.json: /calibration/model: \"bias+scale+cross+yz\" (9 parameters) cannot be determined"),
+            std::string::npos) << v.out;
+  EXPECT_NE(v.out.find("f_y·f_z = 0 at every stop"), std::string::npos) << v.out;
+}
+
 TEST(Cli, MissingRecipeFileIsInvalidInput) {
   const auto r = tumblerig("validate /nonexistent/recipe.json");
   EXPECT_EQ(r.code, 2);
@@ -72,8 +86,8 @@ TEST(Cli, DefaultScreeningRunAndAnalyzeAgree) {
   {
     std::ifstream jx(dir / "junit.xml");
     const std::string x{std::istreambuf_iterator<char>(jx), {}};
-    // 8 DUTs × 22 checks: 4 paper, 3 self-test, 9 parameter, 6 defect (stuck_*, saturation_*)
-    EXPECT_NE(x.find("tests=\"176\" failures=\"0\" errors=\"0\""), std::string::npos) << x.substr(0, 300);
+    // 8 DUTs × 24 checks: 4 paper, 3 self-test, 11 parameter (with cross_axis_xy|xz), 6 defect
+    EXPECT_NE(x.find("tests=\"192\" failures=\"0\" errors=\"0\""), std::string::npos) << x.substr(0, 300);
   }
   int pass_lines = 0;
   for (size_t p = r.out.find("  PASS  "); p != std::string::npos; p = r.out.find("  PASS  ", p + 1)) ++pass_lines;  // verdict lines, not the outcome line

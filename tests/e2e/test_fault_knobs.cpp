@@ -183,7 +183,7 @@ TEST(FaultKnobs, AStuckAxisFailsStuckOfThatAxis) {
   EXPECT_GT(check(m, "noise_density_y").value, 100);
   for (const auto* d : {&m, &l})
     for (const auto& k : d->checks)
-      if (k.name.rfind("bias_", 0) != 0 && k.name.rfind("sensitivity_", 0) != 0) {
+      if (k.name.rfind("bias_", 0) != 0 && k.name.rfind("sensitivity_", 0) != 0 && k.name.rfind("cross_axis_", 0) != 0) {  // the fit was refused: NaN, FAIL
         EXPECT_TRUE(std::isfinite(k.value)) << k.name << ": " << k.message;
       }
   // A stuck axis is flat everywhere: not clipping (saturation_x says why it cannot tell).

@@ -72,8 +72,8 @@ TEST(ParameterChecks, PartsAtTheEdgeOfTolerancePassEverything) {
     for (const auto& d : run.report.devices) {
       EXPECT_EQ(d.outcome, sequencer::Outcome::pass) << d.spec.id << " corner " << corner << "\n" << messages(d);
       EXPECT_TRUE(failed(d).empty());
-      // 2 paper checks per segment, 3 self-test, 9 parameter and 6 defect checks (stuck_*, saturation_*)
-      EXPECT_EQ(d.checks.size(), 2u * 2u + 3u + 9u + 6u);
+      // 2 paper checks per segment, 3 self-test, 11 parameter and 6 defect checks (stuck_*, saturation_*)
+      EXPECT_EQ(d.checks.size(), 2u * 2u + 3u + 11u + 6u);
       // The fit recovers what was simulated.
       EXPECT_NEAR(check(d, "bias_z").value, (d.spec.model == config::ChipModel::mpu9250 ? mpu : lsm).bias_mps2[2], 2e-3);
     }
