@@ -53,8 +53,48 @@ StopResult summarise_stop(double angle_deg, const std::vector<Eigen::Vector3d>& 
     for (const auto& a : samples) ss += (a - s.mean_mps2).cwiseAbs2();
     s.std_mps2 = (ss / static_cast<double>(samples.size() - 1)).cwiseSqrt();
   }
+  s.n_eff = static_cast<double>(samples.size());
+  if (samples.size() > 2) {
+    // Lag-1 autocorrelation pooled over the three axes (the chip's filter is the same on all of
+    // them; pooling triples the data behind one figure): Σ_k Σ_i d_ik·d_i+1,k / Σ_k Σ_i d_ik².
+    double c0 = 0, c1 = 0;
+    for (size_t i = 0; i < samples.size(); ++i) {
+      const Eigen::Vector3d d = samples[i] - s.mean_mps2;
+      c0 += d.squaredNorm();
+      if (i + 1 < samples.size()) c1 += d.dot(samples[i + 1] - s.mean_mps2);
+    }
+    if (c0 > 0) {
+      const double n = static_cast<double>(samples.size());
+      // The sample autocorrelation of AR(1) is biased low by ≈ (1 + 4ρ)/n (Kendall): corrected.
+      double rho = c1 / c0;
+      rho += (1 + 4 * rho) / n;
+      s.n_eff = ar1_n_eff(n, rho);
+    }
+  }
   s.g_norm_mps2 = g_norm(s.mean_mps2);
   return s;
+}
+
+// Why AR(1) and one lag: the chip's noise is white noise through a first-order low-pass sampled
+// (or decimated) at the output rate, which is exactly AR(1) there (sim/error_model.hpp), and to
+// first order what both chips' filters do. One lag is then a sufficient description, and ρ̂₁ from
+// 3 × 500 samples is far less noisy than the initial-positive-sequence sum of many lags (whose
+// estimate of n_eff scatters by tens of % at 500 samples) or batch means (which need ≥ 20 batches
+// each much longer than the correlation time). ρ is clamped to [0, 0.99]: a negative estimate of
+// white noise is sampling noise and must not claim n_eff > n; above 0.99 the stop is a drift, not
+// noise, and n_eff ≈ 1 says so.
+double ar1_n_eff(double n, double rho) {
+  if (!(n > 1)) return n > 0 ? n : 0;
+  rho = std::clamp(rho, 0.0, 0.99);
+  // Var(mean) = σ²/n · [(1+ρ)/(1−ρ) − 2ρ(1−ρⁿ)/(n(1−ρ)²)]
+  const double f = (1 + rho) / (1 - rho) - 2 * rho * (1 - std::pow(rho, n)) / (n * (1 - rho) * (1 - rho));
+  return std::clamp(n / f, 1.0, n);
+}
+
+Eigen::Vector3d mean_u_mps2(const StopResult& s) {
+  if (s.samples <= 0) return Eigen::Vector3d::Zero();
+  const double n = s.n_eff > 0 ? s.n_eff : static_cast<double>(s.samples);
+  return s.std_mps2 / std::sqrt(n);
 }
 
 namespace {
@@ -111,7 +151,7 @@ DeviceAnalysis analyse_device(std::vector<SegmentResult> segments, double g_loca
     }
     if (!stop) continue;  // no stops at all: offsets stay zero, checks will say so
     d.offsets_mps2[k] = stop->mean_mps2[k] - g_local_mps2;  // eq. 2
-    d.offsets_u_mps2[k] = stop->samples > 0 ? stop->std_mps2[k] / std::sqrt(double(stop->samples)) : 0.0;
+    d.offsets_u_mps2[k] = mean_u_mps2(*stop)[k];
   }
   for (auto& seg : segments) {
     std::vector<double> raw, corrected;

@@ -18,6 +18,10 @@ struct StopResult {
   Eigen::Vector3d mean_mps2 = Eigen::Vector3d::Zero();
   Eigen::Vector3d std_mps2 = Eigen::Vector3d::Zero();  // sample std (n-1) of the raw samples
   int samples = 0;
+  // Effective sample size of the mean: the number of independent samples that would give the mean
+  // the same variance (≤ samples; the chip's filter correlates consecutive samples). 0 = not
+  // estimated (treated as `samples`). See summarise_stop().
+  double n_eff = 0;
   double g_norm_mps2 = 0;            // eq. 1 on the means
   double g_norm_corrected_mps2 = 0;  // eq. 3, filled by analyse_device()
 };
@@ -57,7 +61,7 @@ struct DeviceAnalysis {
   std::vector<SegmentResult> segments;
   Eigen::Vector3d offsets_mps2 = Eigen::Vector3d::Zero();  // a_k = a - g_local, eq. 2
   std::array<OffsetSource, 3> offset_sources{};
-  // Standard uncertainty of each offset: the spread of the samples at its stop over sqrt(n).
+  // Standard uncertainty of each offset: its stop mean's, std / sqrt(n_eff).
   Eigen::Vector3d offsets_u_mps2 = Eigen::Vector3d::Zero();
 };
 
@@ -65,8 +69,16 @@ struct DeviceAnalysis {
 // at segment Z 90°, 88.2° from gravity; eq. 2 needs a stop within 25.8° of +g".
 std::string undetermined_offset(const OffsetSource& s);
 
-// Per-axis mean and n-1 std of raw samples.
+// Per-axis mean and n-1 std of raw samples, and the mean's effective sample size n_eff from the
+// samples' lag-1 autocorrelation (pooled over the axes).
 StopResult summarise_stop(double angle_deg, const std::vector<Eigen::Vector3d>& samples);
+
+// n_eff of the mean of n samples of an AR(1) process with lag-1 correlation rho (exact for finite n).
+double ar1_n_eff(double n, double rho);
+
+// Standard uncertainty of a stop's mean per axis due to noise: std / √n_eff (std / √samples when
+// n_eff was not estimated; 0 without samples).
+Eigen::Vector3d mean_u_mps2(const StopResult& s);
 
 double g_norm(const Eigen::Vector3d& a);  // eq. 1
 MeanStd mean_std(const std::vector<double>& v);

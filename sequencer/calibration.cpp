@@ -42,10 +42,13 @@ double calibrated_g_norm(const Calibration& c, const Eigen::Vector3d& mean_mps2)
 
 Calibration fit_bias_scale(const std::vector<SegmentResult>& segments, double g) {
   Calibration c;
-  std::vector<Eigen::Vector3d> m;
+  std::vector<Eigen::Vector3d> m, um;  // stop means and their standard uncertainties
   bool z = false, y = false;
   for (const auto& seg : segments) {
-    for (const auto& st : seg.stops) m.push_back(st.mean_mps2);
+    for (const auto& st : seg.stops) {
+      m.push_back(st.mean_mps2);
+      um.push_back(mean_u_mps2(st));
+    }
     (seg.axis == config::SweepAxis::Z ? z : y) |= seg.stops.size() >= 3;
   }
   c.stops = static_cast<int>(m.size());
@@ -104,7 +107,27 @@ Calibration fit_bias_scale(const std::vector<SegmentResult>& segments, double g)
   }
   const double dof = static_cast<double>(m.size()) - 6.0;
   const double sigma2 = cost / dof;
-  const Mat6 cov = sigma2 * lu.inverse();
+  // The covariance from the stop means' own uncertainties: residual i moves by −J(i,k) per unit of
+  // stop mean k, so Var(r_i) = Σ_k J(i,k)²·u(m_ik)² and, for the unweighted least squares,
+  // cov = A⁻¹ JᵀVJ A⁻¹ (the sandwich; A = JᵀJ). σ²A⁻¹ of the residuals would be as good only with
+  // 42 residuals' worth of scatter in σ² (±22 %) and no structure in them. When the model does
+  // not explain the data (χ²/dof of the residuals against V beyond 1 + 3√(2/dof), its 3σ point),
+  // what is left over is model error, not noise, and the noise covariance is scaled by χ²/dof (the
+  // Birge ratio), which then equals σ²A⁻¹ for uniform V. Without stop uncertainties (no spread
+  // recorded): σ²A⁻¹ as before.
+  const Mat6 ainv = lu.inverse();
+  Eigen::VectorXd v(m.size());
+  for (size_t i = 0; i < m.size(); ++i) {
+    v[i] = 0;
+    for (int k = 0; k < 3; ++k) v[i] += e.J(i, k) * e.J(i, k) * um[i][k] * um[i][k];
+  }
+  Mat6 cov = sigma2 * ainv;
+  if (v.minCoeff() > 0) {
+    const Mat6 meat = e.J.transpose() * v.asDiagonal() * e.J;
+    const double chi2_red = e.r.cwiseAbs2().cwiseQuotient(v).sum() / dof;
+    cov = ainv * meat * ainv;
+    if (chi2_red > 1 + 3 * std::sqrt(2 / dof)) cov *= chi2_red;
+  }
   c.fitted = true;
   c.bias_mps2 = p.head<3>();
   c.scale_factor = p.tail<3>();
@@ -157,7 +180,7 @@ PairEstimate pair_bias_scale(const std::vector<SegmentResult>& segments, double 
                              c_plus < c_minus ? a.plus_angle_deg : a.minus_angle_deg);
       continue;
     }
-    auto u_mean = [k](const StopResult& st) { return st.samples > 0 ? st.std_mps2[k] / std::sqrt(double(st.samples)) : 0.0; };
+    auto u_mean = [k](const StopResult& st) { return mean_u_mps2(st)[k]; };
     const double up = u_mean(*plus), um = u_mean(*minus);
     a.determined = true;
     a.bias_mps2 = (a.plus_mps2 + a.minus_mps2) / 2;

@@ -46,8 +46,67 @@ std::string signed_num(double v, int decimals) {
   return (v < 0 ? "−" : v > 0 ? "+" : "") + s;
 }
 
-// Standard uncertainty of an experimental std from n values: s / sqrt(2(n−1)).
-double u_of_std(double s, size_t n) { return n > 1 ? s / std::sqrt(2.0 * double(n - 1)) : 0.0; }
+// The stop of a segment at an angle (the eq. 2 offset's source), or null.
+const StopResult* stop_at(const DeviceAnalysis& a, config::SweepAxis axis, double angle_deg) {
+  for (const auto& seg : a.segments)
+    if (seg.axis == axis)
+      for (const auto& st : seg.stops)
+        if (std::abs(st.angle_deg - angle_deg) < 1e-6) return &st;
+  return nullptr;
+}
+
+// Standard uncertainty, due to the measurement noise, of a statistic of one segment's |g| values
+// (|m_i| raw, |m_i − o| corrected by the eq. 2 offsets o), whose gradient with respect to each
+// stop's |g| is w_i. First-order propagation of the stop means' covariance (independent stops,
+// independent axes, u(m_ik) = std/√n_eff): ∂|g|_i/∂m_i = e_i (the unit vector of m_i − o), and for
+// the corrected values the offsets move too: o_k is stop j(k)'s mean on axis k minus g, so stop
+// j(k) (in this segment or the other) also gets −Σ_i w_i·e_ik on axis k. The deterministic
+// structure of |g| over the angle carries no noise and contributes nothing, which s/√(2(n−1)) got
+// wrong (it treats that structure as noise: 17–31× too big).
+double u_of_norm_statistic(const DeviceAnalysis& a, const SegmentResult& seg, bool corrected,
+                           const std::vector<double>& w) {
+  std::vector<std::pair<const StopResult*, Eigen::Vector3d>> grad;
+  Eigen::Vector3d g_offset = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < seg.stops.size(); ++i) {
+    const auto& st = seg.stops[i];
+    const Eigen::Vector3d v = corrected ? Eigen::Vector3d(st.mean_mps2 - a.offsets_mps2) : st.mean_mps2;
+    const double n = v.norm();
+    if (!(n > 0)) continue;
+    grad.emplace_back(&st, w[i] * v / n);
+    g_offset -= w[i] * v / n;
+  }
+  if (corrected)
+    for (int k = 0; k < 3; ++k) {
+      const auto& src = a.offset_sources[k];
+      if (!src.determined) continue;
+      const StopResult* st = stop_at(a, src.segment, src.angle_deg);
+      if (!st) continue;
+      Eigen::Vector3d g = Eigen::Vector3d::Zero();
+      g[k] = g_offset[k];
+      grad.emplace_back(st, g);
+    }
+  // Merge the gradients per stop (an offset's stop can also be one of the segment's).
+  double var = 0;
+  for (size_t i = 0; i < grad.size(); ++i) {
+    if (!grad[i].first) continue;
+    Eigen::Vector3d g = grad[i].second;
+    for (size_t j = i + 1; j < grad.size(); ++j)
+      if (grad[j].first == grad[i].first) {
+        g += grad[j].second;
+        grad[j].first = nullptr;
+      }
+    var += g.cwiseProduct(mean_u_mps2(*grad[i].first)).squaredNorm();
+  }
+  return std::sqrt(var);
+}
+
+// d std / d x_i = (x_i − mean) / ((n − 1)·std).
+std::vector<double> std_gradient(const std::vector<double>& x, const MeanStd& ms) {
+  std::vector<double> w(x.size(), 0.0);
+  if (x.size() < 2 || !(ms.std > 0)) return w;
+  for (size_t i = 0; i < x.size(); ++i) w[i] = (x[i] - ms.mean) / (double(x.size() - 1) * ms.std);
+  return w;
+}
 
 }  // namespace
 
@@ -61,15 +120,21 @@ std::vector<Check> judge(const DeviceAnalysis& a, const config::Limits& limits, 
   for (const auto& seg : a.segments) {
     const std::string s(1, config::to_char(seg.axis));
     const size_t n = seg.stops.size();
-    out.push_back(said(at_most("g_norm_std", s, seg.g_norm.std, limits.g_norm_std_max_mps2, u_of_std(seg.g_norm.std, n)),
+    std::vector<double> raw, cor;
+    for (const auto& st : seg.stops) {
+      raw.push_back(st.g_norm_mps2);
+      cor.push_back(st.g_norm_corrected_mps2);
+    }
+    out.push_back(said(at_most("g_norm_std", s, seg.g_norm.std, limits.g_norm_std_max_mps2,
+                               u_of_norm_statistic(a, seg, false, std_gradient(raw, seg.g_norm))),
                        "g_norm_std[" + s + "] (|g| std over the stops, eq. 1)"));
     out.push_back(said(at_most("g_norm_corrected_std", s, seg.g_norm_corrected.std, limits.g_norm_corrected_std_max_mps2,
-                               u_of_std(seg.g_norm_corrected.std, n)),
+                               u_of_norm_statistic(a, seg, true, std_gradient(cor, seg.g_norm_corrected))),
                        "g_norm_corrected_std[" + s + "] (after the eq. 2 offsets, eq. 3)"));
     if (limits.g_norm_corrected_mean_tol_mps2)
       out.push_back(said(at_most("g_norm_corrected_mean_error", s, std::abs(seg.g_norm_corrected.mean - g_local_mps2),
                                  *limits.g_norm_corrected_mean_tol_mps2,
-                                 n > 0 ? seg.g_norm_corrected.std / std::sqrt(double(n)) : 0.0),
+                                 n > 0 ? u_of_norm_statistic(a, seg, true, std::vector<double>(n, 1.0 / double(n))) : 0.0),
                          "g_norm_corrected_mean_error[" + s + "]"));
   }
   if (limits.offset_abs_max_mps2)

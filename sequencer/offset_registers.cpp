@@ -164,7 +164,7 @@ void write_and_verify_offsets(const std::vector<OffsetTarget>& targets, hal::Clo
       for (size_t p = 0; p < angles.size(); ++p) {
         const StopResult& s = at[p][i];
         m[p] = s.mean_mps2;
-        u[p] = s.std_mps2 / std::sqrt(double(std::max(1, s.samples)));
+        u[p] = mean_u_mps2(s);  // std / √n_eff
         bv.positions.push_back({orientation, angles[p], m[p], u[p], s.samples});
       }
       auto pair = [&](int k, size_t p, size_t q) {

@@ -160,7 +160,8 @@ json segment_json(const SegmentResult& seg) {
                      {"std_mps2", vec3(st.std_mps2)},
                      {"g_norm_mps2", st.g_norm_mps2},
                      {"g_norm_corrected_mps2", st.g_norm_corrected_mps2},
-                     {"samples", st.samples}});
+                     {"samples", st.samples},
+                     {"n_eff", st.n_eff > 0 ? st.n_eff : static_cast<double>(st.samples)}});
   return {{"axis", axis_name(seg.axis)},
           {"stops", std::move(stops)},
           {"g_norm", mean_std_json(seg.g_norm)},

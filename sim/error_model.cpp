@@ -45,6 +45,59 @@ Eigen::Vector3d ErrorModel::sense(const Eigen::Vector3d& f, uint64_t k, double s
   return a;
 }
 
+namespace {
+
+// Three independent N(0, 1) for (key, tick): four uniforms from a SplitMix64 chain, two
+// Box–Muller pairs (cos, sin of the first; cos of the second). Cheaper than three standard_normal().
+Eigen::Vector3d normal3(uint64_t key, uint64_t tick) {
+  constexpr double kInv53 = 1.0 / 9007199254740992.0;  // 2^-53
+  constexpr double kTwoPi = 6.283185307179586;
+  const uint64_t h1 = splitmix64(key ^ tick);
+  const uint64_t h2 = splitmix64(h1), h3 = splitmix64(h2), h4 = splitmix64(h3);
+  const double r1 = std::sqrt(-2.0 * std::log((static_cast<double>(h1 >> 11) + 1.0) * kInv53));
+  const double t1 = kTwoPi * static_cast<double>(h2 >> 11) * kInv53;
+  const double r2 = std::sqrt(-2.0 * std::log((static_cast<double>(h3 >> 11) + 1.0) * kInv53));
+  const double t2 = kTwoPi * static_cast<double>(h4 >> 11) * kInv53;
+  return {r1 * std::cos(t1), r1 * std::sin(t1), r2 * std::cos(t2)};
+}
+
+}  // namespace
+
+void FilteredNoise::start(uint64_t seed, uint64_t run, double internal_hz, unsigned decimation, double bandwidth_hz,
+                          double sigma, uint64_t origin) {
+  key_ = splitmix64(splitmix64(seed ^ 0xF117E4EDull) + run);
+  internal_hz_ = internal_hz;
+  d_ = std::max(1u, decimation);
+  bw_hz_ = bandwidth_hz;
+  sigma_ = sigma;
+  origin_ = origin;
+  a_ = internal_hz > 0 && bandwidth_hz > 0 ? std::exp(-6.283185307179586 * bandwidth_hz / internal_hz) : 0.0;
+  b_ = sigma * std::sqrt(1.0 - a_ * a_);
+  primed_ = false;
+  tick_ = 0;
+  y_.setZero();
+}
+
+double FilteredNoise::output_lag1() const { return std::pow(a_, static_cast<double>(d_)); }
+
+void FilteredNoise::advance_to(uint64_t tick) {
+  if (!primed_ || tick < tick_) {
+    y_ = sigma_ * normal3(key_, 0);  // the stationary law: no start-up transient
+    tick_ = 0;
+    primed_ = true;
+  }
+  for (; tick_ < tick;) {
+    ++tick_;
+    y_ = a_ * y_ + b_ * normal3(key_, tick_);
+  }
+}
+
+Eigen::Vector3d FilteredNoise::at(uint64_t n) {
+  if (!(sigma_ > 0)) return Eigen::Vector3d::Zero();
+  advance_to((n > origin_ ? n - origin_ : 0) * d_);
+  return y_;
+}
+
 std::array<int16_t, 3> quantize(const Eigen::Vector3d& a, double mps2_per_lsb) {
   std::array<int16_t, 3> raw{};
   for (int i = 0; i < 3; ++i) {

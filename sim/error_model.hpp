@@ -6,8 +6,11 @@
 //   reading = sat(quant(S·M·f + b + n))
 //   f  true specific force in the sensor frame [m/s²]     b  bias [m/s²]
 //   S  diag(scale_factor)                                 M  small rotation from misalignment_deg
-//   n  white noise, σ = ND[µg/√Hz]·1e-6·9.80665·√ENBW, ENBW = π/2·BW (first-order low-pass: the
-//      equivalent noise bandwidth of a single pole at -3 dB frequency BW is π/2 times BW)
+//   n  the chip's noise through the chip's filter (FilteredNoise below): white noise at the chip's
+//      internal rate through a first-order low-pass of -3 dB bandwidth BW, decimated to the output
+//      rate; its std is σ = ND[µg/√Hz]·1e-6·9.80665·√ENBW, ENBW = π/2·BW (the equivalent noise
+//      bandwidth of a single pole at BW), the datasheet's definition, so a noise density measured
+//      as σ/√ENBW reads ND. Consecutive output samples are correlated (lag 1: exp(−2π·BW/ODR)).
 //   quant: round to the range's LSB;  sat: int16 clamp (the output register's full scale)
 #include <array>
 #include <cstdint>
@@ -46,13 +49,58 @@ class ErrorModel {
   const Eigen::Matrix3d& sensing_matrix() const { return sm_; }
   // Per-axis noise σ [m/s²] behind a filter of -3 dB bandwidth `bandwidth_hz`.
   double noise_sigma_mps2(double bandwidth_hz) const;
-  // The analogue reading of global sample k before quantisation: S·M·f + b + σ·z(seed, k, axis).
+  // The analogue reading of global sample k before quantisation: S·M·f + b + σ·z(seed, k, axis)
+  // (white: the chip models pass σ = 0 and add FilteredNoise instead).
   Eigen::Vector3d sense(const Eigen::Vector3d& f_mps2, uint64_t k, double sigma_mps2) const;
+  uint64_t seed() const { return seed_; }
 
  private:
   ErrorParams p_;
   Eigen::Matrix3d sm_;
   uint64_t seed_;
+};
+
+// The chip's noise through the chip's filter, per axis:
+//   w[t]  white, N(0, 1), counter-based on (run key, internal tick t, axis): one value per tick of
+//         the chip's internal rate f_int (MPU-9250: 1 kHz, the rate its A_DLPF runs at; LSM9DS1:
+//         the ODR, at which its ADC samples behind the analogue anti-aliasing filter BW_XL)
+//   y[t] = a·y[t−1] + σ·√(1−a²)·w[t],  a = exp(−2π·BW/f_int),  y[0] = σ·w[0]
+//         a first-order IIR low-pass with -3 dB bandwidth BW (the register table's), pole by
+//         impulse invariance: its autocorrelation a^|t| is that of the analogue single pole at BW
+//         sampled at f_int, exactly for any BW (for BW ≪ f_int its -3 dB point is BW; near
+//         f_int/2, e.g. 460 Hz at 1 kHz, the digital response differs from the analogue one,
+//         which the model accepts). The gain is chosen so the stationary std is exactly σ (the
+//         datasheet's ND·√(π/2·BW)), and y[0] is drawn from the stationary law, so there is no
+//         start-up transient.
+//   n[k] = y[k·D]  decimation to the output rate: output sample k of the run reads the filter's
+//         value at tick k·D (D = 1 + SMPLRT_DIV on the MPU-9250, 1 on the LSM9DS1), as the chip's
+//         output register does. At the output rate this is AR(1): lag-1 correlation a^D.
+// The state is advanced lazily and cached: reads are monotonic in time, so each internal tick is
+// computed once. A request for an earlier sample recomputes from the run start (same values).
+// start() begins a new run (enable, rate, filter or σ change) with a fresh key: the noise of a
+// run depends only on (seed, run number, tick, axis).
+class FilteredNoise {
+ public:
+  // Output sample `origin` + k (k ≥ 0) reads tick k·decimation.
+  void start(uint64_t seed, uint64_t run, double internal_hz, unsigned decimation, double bandwidth_hz,
+             double sigma, uint64_t origin = 0);
+  bool same(double internal_hz, unsigned decimation, double bandwidth_hz, double sigma) const {
+    return internal_hz == internal_hz_ && decimation == d_ && bandwidth_hz == bw_hz_ && sigma == sigma_;
+  }
+  double sigma() const { return sigma_; }
+  double pole() const { return a_; }
+  // The theoretical lag-1 autocorrelation of consecutive output samples: a^D.
+  double output_lag1() const;
+  // The noise [3] of output sample n (n ≥ origin) of the current timeline run.
+  Eigen::Vector3d at(uint64_t n);
+
+ private:
+  void advance_to(uint64_t tick);
+  uint64_t key_ = 0, origin_ = 0, tick_ = 0;
+  double internal_hz_ = 0, bw_hz_ = 0, sigma_ = 0, a_ = 0, b_ = 0;
+  unsigned d_ = 1;
+  bool primed_ = false;
+  Eigen::Vector3d y_ = Eigen::Vector3d::Zero();
 };
 
 // Round to the nearest LSB and clamp to int16, as the chip's output register does.

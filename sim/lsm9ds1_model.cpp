@@ -38,7 +38,8 @@ void Lsm9ds1Model::retime(hal::Nanos now) {
   double odr = 0;
   if (odr_g != 0) odr = odr_g < reg::kOdrGHz.size() ? reg::kOdrGHz[odr_g] : 0;
   else odr = odr_xl < reg::kOdrXlHz.size() ? reg::kOdrXlHz[odr_xl] : 0;
-  if (odr != timeline_.odr_hz()) {
+  const bool restarted = odr != timeline_.odr_hz();
+  if (restarted) {
     if (odr > 0) timeline_.start(now, odr);
     else timeline_.stop(now);
     produced_ = 0;
@@ -46,6 +47,12 @@ void Lsm9ds1Model::retime(hal::Nanos now) {
   const uint8_t fs = (c6 & reg::CTRL_REG6_XL_FS_XL) >> reg::CTRL_REG6_XL_FS_XL_SHIFT;
   lsb_mps2_ = reg::kMgPerLsbByFs[fs] * 1e-3 * reg::kStandardGravity;
   sigma_mps2_ = errors_.noise_sigma_mps2(bandwidth_hz());
+  // The accelerometer converts at the ODR behind its analogue anti-aliasing filter (BW_XL, or the
+  // ODR's own bandwidth with BW_SCAL_ODR = 0): modelled as the single pole at that bandwidth
+  // sampled at the ODR (internal rate = ODR, no decimation). A rate, filter or σ change restarts it.
+  if (odr > 0 && (restarted || !noise_.same(odr, 1, bandwidth_hz(), sigma_mps2_)))
+    noise_.start(errors_.seed(), noise_runs_++, odr, 1, bandwidth_hz(), sigma_mps2_,
+                 restarted ? 0 : timeline_.count_at(now));
 }
 
 Eigen::Vector3d Lsm9ds1Model::self_test_response_mps2() const {
@@ -60,7 +67,7 @@ Eigen::Vector3d Lsm9ds1Model::self_test_force_mps2() const {
 
 std::array<int16_t, 3> Lsm9ds1Model::sample(uint64_t n) const {
   const Eigen::Vector3d f = force_(timeline_.time_of(n));
-  return quantize(errors_.sense(f, timeline_.global_index(n), sigma_mps2_) + self_test_force_mps2(), lsb_mps2_);
+  return quantize(errors_.sense(f, timeline_.global_index(n), 0.0) + noise_.at(n) + self_test_force_mps2(), lsb_mps2_);
 }
 
 uint8_t Lsm9ds1Model::fifo_mode() const {

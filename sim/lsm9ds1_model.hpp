@@ -33,6 +33,8 @@ class Lsm9ds1Model final : public RegisterChip {
   double bandwidth_hz() const;
   double mps2_per_lsb() const { return lsb_mps2_; }
   double noise_sigma_mps2() const { return sigma_mps2_; }
+  // Lag-1 autocorrelation of consecutive output samples' noise: exp(−2π·BW/ODR).
+  double noise_lag1() const { return noise_.output_lag1(); }
   const ErrorModel& errors() const { return errors_; }
   std::size_t fifo_samples() const { return fifo_count_; }
 
@@ -69,6 +71,8 @@ class Lsm9ds1Model final : public RegisterChip {
   double st_gain_ = 1;
 
   SampleTimeline timeline_;
+  mutable FilteredNoise noise_;  // a cache of the filter state: sample() stays a pure function of n
+  uint64_t noise_runs_ = 0;
   uint64_t produced_ = 0;
   double lsb_mps2_ = 0, sigma_mps2_ = 0;
   bool xlda_ = false;

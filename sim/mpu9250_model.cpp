@@ -60,7 +60,8 @@ void Mpu9250Model::retime(hal::Nanos now) {
   const uint8_t dlpf = regs_[reg::CONFIG] & reg::CONFIG_DLPF_CFG;
   const double div = (dlpf >= 1 && dlpf <= 6) ? regs_[reg::SMPLRT_DIV] : 0;
   const double odr = awake ? reg::kInternalRateHz / (1.0 + div) : 0.0;
-  if (odr != timeline_.odr_hz()) {
+  const bool restarted = odr != timeline_.odr_hz();
+  if (restarted) {
     if (odr > 0) timeline_.start(now, odr);
     else timeline_.stop(now);
     produced_ = 0;
@@ -68,6 +69,12 @@ void Mpu9250Model::retime(hal::Nanos now) {
   const uint8_t fs = (regs_[reg::ACCEL_CONFIG] & reg::ACCEL_CONFIG_FS_SEL) >> reg::ACCEL_CONFIG_FS_SEL_SHIFT;
   lsb_mps2_ = reg::kStandardGravity / reg::kLsbPerG[fs];
   sigma_mps2_ = errors_.noise_sigma_mps2(bandwidth_hz());
+  // The accelerometer DLPF runs at the 1 kHz internal rate; the output register takes every
+  // (1 + SMPLRT_DIV)-th filter output. A rate, filter or σ change restarts the noise.
+  const auto decimation = static_cast<unsigned>(1 + div);
+  if (odr > 0 && (restarted || !noise_.same(reg::kInternalRateHz, decimation, bandwidth_hz(), sigma_mps2_)))
+    noise_.start(errors_.seed(), noise_runs_++, reg::kInternalRateHz, decimation, bandwidth_hz(), sigma_mps2_,
+                 restarted ? 0 : timeline_.count_at(now));
 }
 
 Eigen::Vector3d Mpu9250Model::offset_correction_mps2() const {
@@ -104,7 +111,7 @@ Eigen::Vector3d Mpu9250Model::self_test_force_mps2() const {
 
 std::array<int16_t, 3> Mpu9250Model::sample(uint64_t n) const {
   const Eigen::Vector3d f = force_(timeline_.time_of(n));
-  return quantize(errors_.sense(f, timeline_.global_index(n), sigma_mps2_) + offset_correction_mps2() +
+  return quantize(errors_.sense(f, timeline_.global_index(n), 0.0) + noise_.at(n) + offset_correction_mps2() +
                       self_test_force_mps2(),
                   lsb_mps2_);
 }

@@ -33,6 +33,8 @@ class Mpu9250Model final : public RegisterChip {
   double bandwidth_hz() const;
   double mps2_per_lsb() const { return lsb_mps2_; }
   double noise_sigma_mps2() const { return sigma_mps2_; }
+  // Lag-1 autocorrelation of consecutive output samples' noise: exp(−2π·BW/ODR).
+  double noise_lag1() const { return noise_.output_lag1(); }
   const ErrorModel& errors() const { return errors_; }
   // Offset words (H<<8 | L) the chip loads at power-on and after H_RESET.
   const std::array<uint16_t, 3>& factory_offset_words() const { return factory_; }
@@ -74,6 +76,8 @@ class Mpu9250Model final : public RegisterChip {
   uint8_t who_am_i_;
 
   SampleTimeline timeline_;
+  mutable FilteredNoise noise_;  // a cache of the filter state: sample() stays a pure function of n
+  uint64_t noise_runs_ = 0;
   uint64_t produced_ = 0;  // samples of the current run already taken into registers and FIFO
   double lsb_mps2_ = 0, sigma_mps2_ = 0;
   bool data_ready_ = false, fifo_overflow_ = false;  // INT_STATUS sources, cleared on read

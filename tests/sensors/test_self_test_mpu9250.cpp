@@ -28,7 +28,8 @@ TEST(Mpu9250SelfTest, HealthyModelPassesWithTheResponseInTheWindow) {
     const Eigen::Vector3d expected = m.self_test_response_mps2();
     for (int k = 0; k < 3; ++k) {
       EXPECT_TRUE(within(r, k, false)) << k << " " << r.detail;
-      EXPECT_NEAR(r.response_mps2[k], expected[k], 0.01) << k;  // 200-sample means: σ ≈ 3 mm/s²
+      // 200-sample means at 1 kHz behind the 92 Hz DLPF (lag-1 0.56, n_eff ≈ 57): σ(on − off) ≈ 6.6 mm/s²
+      EXPECT_NEAR(r.response_mps2[k], expected[k], 0.025) << k;
       const double factory = mreg::self_test_otp_lsb(m.self_test_codes()[static_cast<unsigned>(k)]) /
                              mreg::kSelfTestLsbPerG * test::kG;
       EXPECT_NEAR(r.low_mps2[k], 0.5 * factory, 1e-9);

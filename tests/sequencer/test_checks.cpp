@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "sequencer/checks.hpp"
 
@@ -67,23 +69,85 @@ TEST(Checks, NanNeverPassesAndNoChecksIsNotAPass) {
   EXPECT_FALSE(all_passed({}));
 }
 
-TEST(Checks, AValueWithinTwoUncertaintiesOfItsLimitIsMarginal) {
+namespace {
+// Two 24-stop sweeps of a part with bias and scale errors; every stop mean has u = 0.02/√100.
+std::vector<SegmentResult> swept_part() {
+  const Eigen::Vector3d s(1.01, 0.99, 1.005), b(0.3, -0.2, 0.1);
+  std::vector<SegmentResult> segs(2);
+  for (int k = 0; k < 2; ++k) {
+    segs[k].axis = k == 0 ? config::SweepAxis::Z : config::SweepAxis::Y;
+    for (int i = 0; i < 24; ++i) {
+      // The Y sweep 5° off the Z sweep's angles, so no two stops tie for an axis's eq. 2 offset.
+      const double th = (15.0 * i + (k == 0 ? 0 : 5)) * M_PI / 180;
+      const Eigen::Vector3d f = k == 0 ? Eigen::Vector3d(std::cos(th), std::sin(th), 0) : Eigen::Vector3d(std::cos(th), 0, std::sin(th));
+      StopResult st;
+      st.angle_deg = 15.0 * i;
+      st.mean_mps2 = s.cwiseProduct(9.8123 * f) + b;
+      st.std_mps2 = {0.02, 0.02, 0.02};
+      st.samples = 500;
+      st.n_eff = 100;
+      segs[k].stops.push_back(st);
+    }
+  }
+  return segs;
+}
+}  // namespace
+
+// A |g| std check's u is the noise of the stop means propagated through the statistic (first
+// order), here against finite differences through the whole analysis (offsets included), and far
+// below the old s/√(2(n−1)), which took the angle structure of |g| for noise.
+TEST(Checks, StdCheckUncertaintyIsTheStopNoisePropagated) {
   config::Limits l;
-  l.g_norm_std_max_mps2 = 0.3;
-  l.g_norm_corrected_std_max_mps2 = 0.05;
-  auto a = two_segments(0.31, 0.22, 0.01, 0.049);
-  for (auto& seg : a.segments) seg.stops.resize(24);
+  l.g_norm_std_max_mps2 = 1;
+  l.g_norm_corrected_std_max_mps2 = 1;
+  const auto segs = swept_part();
+  const auto a = analyse_device(segs, 9.8123, {});
   const auto c = judge(a, l, 9.8123);
-  // Order: Z g_norm_std (0.31), Z corrected (0.01), Y g_norm_std (0.22), Y corrected (0.049).
-  // std of 24 stops: u = s / sqrt(46)
-  EXPECT_NEAR(c[2].u, 0.22 / std::sqrt(46.0), 1e-12);
-  EXPECT_FALSE(c[2].marginal);  // 0.22 is 0.08 below 0.3, u ≈ 0.032
+  ASSERT_EQ(c.size(), 4u);
+  const double u_stop = 0.02 / 10;
+  std::array<double, 4> var{};  // Z raw, Z corrected, Y raw, Y corrected
+  for (int k = 0; k < 2; ++k)
+    for (size_t i = 0; i < 24; ++i)
+      for (int ax = 0; ax < 3; ++ax) {
+        auto p = segs;
+        constexpr double h = 1e-6;
+        p[k].stops[i].mean_mps2[ax] += h;
+        const auto ap = analyse_device(p, 9.8123, {});
+        for (int j = 0; j < 2; ++j) {
+          const double d_raw = (ap.segments[j].g_norm.std - a.segments[j].g_norm.std) / h;
+          const double d_cor = (ap.segments[j].g_norm_corrected.std - a.segments[j].g_norm_corrected.std) / h;
+          var[2 * j] += d_raw * d_raw * u_stop * u_stop;
+          var[2 * j + 1] += d_cor * d_cor * u_stop * u_stop;
+        }
+      }
+  for (int j = 0; j < 4; ++j) {
+    EXPECT_NEAR(c[j].u, std::sqrt(var[j]), 1e-3 * std::sqrt(var[j])) << c[j].name << " " << c[j].segment;
+    EXPECT_LT(c[j].u, 0.25 * c[j].value / std::sqrt(46.0)) << c[j].name << " " << c[j].segment;
+  }
+}
+
+TEST(Checks, AValueWithinTwoUncertaintiesOfItsLimitIsMarginal) {
+  const auto a = analyse_device(swept_part(), 9.8123, {});
+  config::Limits l;
+  l.g_norm_std_max_mps2 = 1;
+  l.g_norm_corrected_std_max_mps2 = 1;
+  const auto u = judge(a, l, 9.8123);
+  // Z raw: limit 1.5u above the value (a marginal PASS); Z corrected: 1.5u below (a marginal FAIL);
+  // Y: 3u away on either side, not marginal.
+  l.g_norm_std_max_mps2 = u[0].value + 1.5 * u[0].u;
+  l.g_norm_corrected_std_max_mps2 = u[1].value - 1.5 * u[1].u;
+  auto c = judge(a, l, 9.8123);
+  EXPECT_TRUE(c[0].marginal);
+  EXPECT_TRUE(c[0].passed);
+  EXPECT_TRUE(c[1].marginal);
+  EXPECT_FALSE(c[1].passed);
+  l.g_norm_std_max_mps2 = u[2].value + 3 * u[2].u;
+  l.g_norm_corrected_std_max_mps2 = u[3].value - 3 * u[3].u;
+  c = judge(a, l, 9.8123);
+  EXPECT_FALSE(c[2].marginal);
   EXPECT_TRUE(c[2].passed);
-  EXPECT_TRUE(c[0].marginal);   // 0.31 > 0.3 by 0.01, u ≈ 0.046: a FAIL to re-test
-  EXPECT_FALSE(c[0].passed);
-  EXPECT_TRUE(c[3].marginal);   // 0.049 under 0.05
-  EXPECT_TRUE(c[3].passed);
-  EXPECT_FALSE(c[1].marginal);  // 0.01 vs 0.05, u ≈ 0.0015
+  EXPECT_FALSE(c[3].marginal);
+  EXPECT_FALSE(c[3].passed);
 }
 
 TEST(ParameterChecks, TwoSidedLimitsFromTheSpecTableAndNaNFails) {
