@@ -203,11 +203,18 @@ NoiseEstimate noise_density(const std::vector<SegmentResult>& segments, double b
   const double root_enbw = std::sqrt(n.enbw_hz);
   std::vector<Eigen::Vector3d> per_stop;
   Eigen::Vector3d var = Eigen::Vector3d::Zero();
+  // Correlated samples spread less about their own mean than about the true one:
+  // E[Σ(x − x̄)²] = n·σ²·(1 − 1/n_eff), so σ² = s²·(n − 1)/(n − n/n_eff) (1 for white noise; at
+  // 5 Hz and 100 Hz, n_eff ≈ 78 of 500, s alone reads 0.55 % low, 0.7 u of the density).
+  // The u stays the empirical spread of the per-stop figures over √stops: a correlated stop's
+  // s is noisier, and that spread measures it as it is.
   for (const auto& seg : segments)
     for (const auto& st : seg.stops)
       if (st.samples > 1) {
-        per_stop.push_back(st.std_mps2 / (kUg * root_enbw));
-        var += st.std_mps2.cwiseAbs2();
+        const double n = st.samples, ne = st.n_eff > 1 ? st.n_eff : n;
+        const double f = std::sqrt((n - 1) / (n - n / ne));
+        per_stop.push_back(f * st.std_mps2 / (kUg * root_enbw));
+        var += f * f * st.std_mps2.cwiseAbs2();
       }
   n.stops = static_cast<int>(per_stop.size());
   if (per_stop.size() < 2) {

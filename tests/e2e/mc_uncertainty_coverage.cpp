@@ -78,6 +78,13 @@ TEST_P(UncertaintyCoverage, TwoUCoversTheTruth95Percent) {
   const double bw = GetParam();
   auto recipe = config::load_recipe(e2e::fixture("recipes/eol_8dut.json"));
   recipe.capture.bandwidth_hz = bw;
+  // The eq. 2 offsets from named stops (x: Z 0°, y: Z 90°, z: Y 90°). With the automatic choice,
+  // x is the larger of two readings that tie but for noise (Z 0° and Y 0° both put x up): the max
+  // of two is biased by +0.56u and spreads only 0.82u, so the offsets' and the corrected std's
+  // coverage against the mean over seeds rises (measured: offsets 95.9–96.9 %, g_norm_corrected_std
+  // 97.8–98.2 % at 5 Hz) for a reason that is the selection's, not the u's.
+  recipe.offset_stops = {config::OffsetStop{config::SweepAxis::Z, 0}, config::OffsetStop{config::SweepAxis::Z, 90},
+                         config::OffsetStop{config::SweepAxis::Y, 90}};
   config::RigConfig rig = config::default_sim_rig();
   rig.sim.devices_from_recipe = false;
   for (unsigned i = 0; i < recipe.devices.size(); ++i) rig.sim.devices.push_back(sim::typical_device(recipe.devices[i], 1, i));
