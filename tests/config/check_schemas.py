@@ -241,7 +241,8 @@ SAMPLE_REPORT = json.loads(r"""{
     "segments": [{
       "axis": "Z",
       "stops": [{"angle_deg": 0, "mean_mps2": [0.34, 9.9, 0.27], "std_mps2": [0.01, 0.01, 0.02],
-                 "g_norm_mps2": 9.91, "g_norm_corrected_mps2": 9.81, "samples": 500}],
+                 "g_norm_mps2": 9.91, "g_norm_corrected_mps2": 9.81, "samples": 500,
+                 "n_eff": 431.2}],
       "g_norm": {"mean": 9.9, "std": 0.3}, "g_norm_corrected": {"mean": 9.812, "std": 0.01}
     }],
     "checks": [{"name": "g_norm_std", "segment": "Z", "value": 0.3, "limit": 0.5, "units": "m/s^2",

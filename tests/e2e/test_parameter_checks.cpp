@@ -1,6 +1,7 @@
 // The parameter checks on the simulated rig with real values: a part at the edge of the datasheet's
 // tolerance passes everything, a part over it fails the check named after its defect.
 #include <gtest/gtest.h>
+#include <spdlog/fmt/fmt.h>
 
 #include <set>
 
@@ -135,7 +136,9 @@ TEST(ParameterChecks, SensitivityErrorOverToleranceFailsTheSensitivityCheck) {
     for (const auto& name : failed(*d))  // nothing else in the parameters: the paper's spreads may see it too
       EXPECT_TRUE(name.rfind("sensitivity_", 0) == 0 || name.rfind("g_norm", 0) == 0) << name;
   EXPECT_NEAR(check(m, "sensitivity_x").value, 1.04, 5e-4);
-  EXPECT_NE(check(m, "sensitivity_x").message.find("(+4.00 %), limit ±3 %"), std::string::npos)
+  // 1.04 within the noise (u ≈ 3·10⁻⁵): "+3.99 %" or "+4.00 %" depending on the seed's noise
+  EXPECT_NE(check(m, "sensitivity_x").message.find(fmt::format("(+{:.2f} %), limit ±3 %", (check(m, "sensitivity_x").value - 1) * 100)),
+            std::string::npos)
       << check(m, "sensitivity_x").message;
 }
 
