@@ -4,8 +4,10 @@
 // any scale error into it, (s−1)·g; the fit separates the two because the stops span both planes.
 //
 // Model: m_i = S·f_i + b with |f_i| = g_local, S = diag(s). Least squares on the residuals
-// r_i = |(m_i − b) ./ s| − g_local (Levenberg–Marquardt), covariance σ²·(JᵀJ)⁻¹ with
-// σ² = Σr²/(n − 6).
+// r_i = |(m_i − b) ./ s| − g_local (Levenberg–Marquardt). Covariance from the stop means' own
+// uncertainties (std/√n_eff): A⁻¹·JᵀVJ·A⁻¹, V_i = Σ_k J(i,k)²·u(m_ik)², A = JᵀJ, scaled by χ²/dof
+// when the residuals are beyond what V explains (model error); σ²·A⁻¹ with σ² = Σr²/(n − 6) when
+// the stops carry no spread.
 #include <array>
 #include <optional>
 #include <string>
