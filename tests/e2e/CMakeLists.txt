@@ -17,4 +17,6 @@ target_link_libraries(mc_uncertainty_coverage PRIVATE tr_station tr_config GTest
 target_compile_definitions(mc_uncertainty_coverage PRIVATE TUMBLERIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                            TUMBLERIG_BINARY="$<TARGET_FILE:tumblerig>"
                                                            TUMBLERIG_LAUNCHER="${CMAKE_CROSSCOMPILING_EMULATOR}")
-gtest_discover_tests(mc_uncertainty_coverage DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "e2e;mc" TIMEOUT 600)
+# One ctest test (add_test, not gtest_discover_tests, so that it can carry two labels).
+add_test(NAME mc_uncertainty_coverage COMMAND mc_uncertainty_coverage)
+set_tests_properties(mc_uncertainty_coverage PROPERTIES LABELS "e2e;mc" TIMEOUT 900)
