@@ -92,6 +92,7 @@ TEST_P(UncertaintyCoverage, TwoUCoversTheTruth95Percent) {
   Table t;
   std::map<std::string, double> known;  // configured truths
   const int n_seeds = seeds();
+  int marginal_checks = 0, checks = 0;  // typical parts, far from every limit: `marginal` must be rare
   const auto t0 = std::chrono::steady_clock::now();
   for (int s = 0; s < n_seeds; ++s) {
     rig.sim.seed = 1000 + uint64_t(s);
@@ -122,6 +123,10 @@ TEST_P(UncertaintyCoverage, TwoUCoversTheTruth95Percent) {
           known["n" + id] = model == "mpu9250" ? 300 : 200;
         }
       }
+      for (const auto& c : d.checks) {
+        ++checks;
+        marginal_checks += c.marginal;
+      }
       for (const auto& c : d.checks)
         if (c.name == "g_norm_std" || c.name == "g_norm_corrected_std")
           t[c.name + " " + model][std::to_string(i) + c.segment].push_back({c.value, c.u});
@@ -130,6 +135,8 @@ TEST_P(UncertaintyCoverage, TwoUCoversTheTruth95Percent) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("Monte Carlo, %d seeds, recipe bandwidth %g Hz (%.1f s wall, %.3f s per 8-DUT run):\n", n_seeds, bw, wall,
               wall / n_seeds);
+  std::printf("  marginal: %d of %d checks\n", marginal_checks, checks);
+  EXPECT_LE(marginal_checks, checks / 1000);
   for (const auto& [name, by_truth] : t) {
     // Known truths: fit bias/scale (configured) and noise density; the rest: the mean over seeds.
     std::map<std::string, std::vector<Obs>> keyed;
