@@ -82,10 +82,13 @@ Calibration fit_calibration(const std::vector<SegmentResult>& segments, double g
   Calibration c;
   c.model = model;
   const int np = config::parameter_count(model);
-  std::vector<Eigen::Vector3d> m;
+  std::vector<Eigen::Vector3d> m, um;  // stop means and their standard uncertainties
   bool z = false, y = false;
   for (const auto& seg : segments) {
-    for (const auto& st : seg.stops) m.push_back(st.mean_mps2);
+    for (const auto& st : seg.stops) {
+      m.push_back(st.mean_mps2);
+      um.push_back(mean_u_mps2(st));
+    }
     (seg.axis == config::SweepAxis::Z ? z : y) |= seg.stops.size() >= 3;
   }
   c.stops = static_cast<int>(m.size());
@@ -151,7 +154,27 @@ Calibration fit_calibration(const std::vector<SegmentResult>& segments, double g
   }
   const double dof = static_cast<double>(m.size()) - np;
   const double sigma2 = cost / dof;
-  const Eigen::MatrixXd cov = sigma2 * lu.inverse();
+  // The covariance from the stop means' own uncertainties: residual i moves by −J(i,k) per unit of
+  // stop mean k, so Var(r_i) = Σ_k J(i,k)²·u(m_ik)² and, for the unweighted least squares,
+  // cov = A⁻¹ JᵀVJ A⁻¹ (the sandwich; A = JᵀJ). σ²A⁻¹ of the residuals would be as good only with
+  // 42 residuals' worth of scatter in σ² (±22 %) and no structure in them. When the model does
+  // not explain the data (χ²/dof of the residuals against V beyond 1 + 3√(2/dof), its 3σ point),
+  // what is left over is model error, not noise, and the noise covariance is scaled by χ²/dof (the
+  // Birge ratio), which then equals σ²A⁻¹ for uniform V. Without stop uncertainties (no spread
+  // recorded): σ²A⁻¹ as before.
+  const Eigen::MatrixXd ainv = lu.inverse();
+  Eigen::VectorXd v(m.size());
+  for (size_t i = 0; i < m.size(); ++i) {
+    v[i] = 0;
+    for (int k = 0; k < 3; ++k) v[i] += e.J(i, k) * e.J(i, k) * um[i][k] * um[i][k];
+  }
+  Eigen::MatrixXd cov = sigma2 * ainv;
+  if (v.minCoeff() > 0) {
+    const Eigen::MatrixXd meat = e.J.transpose() * v.asDiagonal() * e.J;
+    const double chi2_red = e.r.cwiseAbs2().cwiseQuotient(v).sum() / dof;
+    cov = ainv * meat * ainv;
+    if (chi2_red > 1 + 3 * std::sqrt(2 / dof)) cov *= chi2_red;
+  }
   c.fitted = true;
   c.bias_mps2 = p.head<3>();
   c.scale_factor = p.segment<3>(3);
@@ -213,7 +236,7 @@ PairEstimate pair_bias_scale(const std::vector<SegmentResult>& segments, double 
                              c_plus < c_minus ? a.plus_angle_deg : a.minus_angle_deg);
       continue;
     }
-    auto u_mean = [k](const StopResult& st) { return st.samples > 0 ? st.std_mps2[k] / std::sqrt(double(st.samples)) : 0.0; };
+    auto u_mean = [k](const StopResult& st) { return mean_u_mps2(st)[k]; };
     const double up = u_mean(*plus), um = u_mean(*minus);
     a.determined = true;
     a.bias_mps2 = (a.plus_mps2 + a.minus_mps2) / 2;
@@ -236,11 +259,18 @@ NoiseEstimate noise_density(const std::vector<SegmentResult>& segments, double b
   const double root_enbw = std::sqrt(n.enbw_hz);
   std::vector<Eigen::Vector3d> per_stop;
   Eigen::Vector3d var = Eigen::Vector3d::Zero();
+  // Correlated samples spread less about their own mean than about the true one:
+  // E[Σ(x − x̄)²] = n·σ²·(1 − 1/n_eff), so σ² = s²·(n − 1)/(n − n/n_eff) (1 for white noise; at
+  // 5 Hz and 100 Hz, n_eff ≈ 78 of 500, s alone reads 0.55 % low, 0.7 u of the density).
+  // The u stays the empirical spread of the per-stop figures over √stops: a correlated stop's
+  // s is noisier, and that spread measures it as it is.
   for (const auto& seg : segments)
     for (const auto& st : seg.stops)
       if (st.samples > 1) {
-        per_stop.push_back(st.std_mps2 / (kUg * root_enbw));
-        var += st.std_mps2.cwiseAbs2();
+        const double n = st.samples, ne = st.n_eff > 1 ? st.n_eff : n;
+        const double f = std::sqrt((n - 1) / (n - n / ne));
+        per_stop.push_back(f * st.std_mps2 / (kUg * root_enbw));
+        var += f * f * st.std_mps2.cwiseAbs2();
       }
   n.stops = static_cast<int>(per_stop.size());
   if (per_stop.size() < 2) {

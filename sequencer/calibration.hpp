@@ -15,8 +15,10 @@
 //                     |g| does not depend on K_yz at all: it is not observable, and fixing it at 0
 //                     changes the others only at second order. The antisymmetric part of C is a
 //                     rotation, as invisible to |g| as the mounting is.
-// Least squares on r_i = √((m_i − b)ᵀ G⁻¹ (m_i − b)) − g_local (Levenberg–Marquardt), covariance
-// σ²·(JᵀJ)⁻¹ with σ² = Σr²/(n − p).
+// Least squares on r_i = √((m_i − b)ᵀ G⁻¹ (m_i − b)) − g_local (Levenberg–Marquardt). Covariance
+// from the stop means' own uncertainties (std/√n_eff): A⁻¹·JᵀVJ·A⁻¹, V_i = Σ_k J(i,k)²·u(m_ik)²,
+// A = JᵀJ, scaled by χ²/dof when the residuals are beyond what V explains (model error); σ²·A⁻¹
+// with σ² = Σr²/(n − p) when the stops carry no spread.
 #include <array>
 #include <optional>
 #include <string>

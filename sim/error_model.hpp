@@ -7,8 +7,11 @@
 //   f  true specific force in the sensor frame [m/s²]     b  bias [m/s²]
 //   S  diag(scale_factor)·(I + C)                         M  small rotation from misalignment_deg
 //   C  cross-axis terms, C_ij = output on axis i per unit specific force along axis j (zero diagonal)
-//   n  white noise, σ = ND[µg/√Hz]·1e-6·9.80665·√ENBW, ENBW = π/2·BW (first-order low-pass: the
-//      equivalent noise bandwidth of a single pole at -3 dB frequency BW is π/2 times BW)
+//   n  the chip's noise through the chip's filter (FilteredNoise below): white noise at the chip's
+//      internal rate through a first-order low-pass of -3 dB bandwidth BW, decimated to the output
+//      rate; its std is σ = ND[µg/√Hz]·1e-6·9.80665·√ENBW, ENBW = π/2·BW (the equivalent noise
+//      bandwidth of a single pole at BW), the datasheet's definition, so a noise density measured
+//      as σ/√ENBW reads ND. Consecutive output samples are correlated (lag 1: exp(−2π·BW/ODR)).
 //   quant: round to the range's LSB;  sat: int16 clamp (the output register's full scale)
 //   faults (ErrorModel::apply_faults, on the analogue value before quant): a stuck axis reads its
 //   constant (no noise, no force); a saturating axis clips at ±level.
@@ -55,12 +58,14 @@ class ErrorModel {
   const Eigen::Matrix3d& sensing_matrix() const { return sm_; }
   // Per-axis noise σ [m/s²] behind a filter of -3 dB bandwidth `bandwidth_hz`.
   double noise_sigma_mps2(double bandwidth_hz) const;
-  // The analogue reading of global sample k before quantisation: S·M·f + b + σ·z(seed, k, axis).
+  // The analogue reading of global sample k before quantisation: S·M·f + b + σ·z(seed, k, axis)
+  // (white: the chip models pass σ = 0 and add FilteredNoise instead).
   Eigen::Vector3d sense(const Eigen::Vector3d& f_mps2, uint64_t k, double sigma_mps2) const;
   // The configured faults on a complete analogue reading (sense() plus what the chip adds: offset
   // registers, self-test force): the stuck axis is replaced by its constant, the saturating axis
   // clipped at ±level. Identity for a healthy part.
   Eigen::Vector3d apply_faults(Eigen::Vector3d a_mps2) const;
+  uint64_t seed() const { return seed_; }
 
  private:
   ErrorParams p_;
@@ -70,6 +75,48 @@ class ErrorModel {
 
 // I + C from cross_axis_pct (percent, order xy, xz, yx, yz, zx, zy).
 Eigen::Matrix3d cross_axis_matrix(const std::array<double, 6>& cross_axis_pct);
+// The chip's noise through the chip's filter, per axis:
+//   w[t]  white, N(0, 1), counter-based on (run key, internal tick t, axis): one value per tick of
+//         the chip's internal rate f_int (MPU-9250: 1 kHz, the rate its A_DLPF runs at; LSM9DS1:
+//         the ODR, at which its ADC samples behind the analogue anti-aliasing filter BW_XL)
+//   y[t] = a·y[t−1] + σ·√(1−a²)·w[t],  a = exp(−2π·BW/f_int),  y[0] = σ·w[0]
+//         a first-order IIR low-pass with -3 dB bandwidth BW (the register table's), pole by
+//         impulse invariance: its autocorrelation a^|t| is that of the analogue single pole at BW
+//         sampled at f_int, exactly for any BW (for BW ≪ f_int its -3 dB point is BW; near
+//         f_int/2, e.g. 460 Hz at 1 kHz, the digital response differs from the analogue one,
+//         which the model accepts). The gain is chosen so the stationary std is exactly σ (the
+//         datasheet's ND·√(π/2·BW)), and y[0] is drawn from the stationary law, so there is no
+//         start-up transient.
+//   n[k] = y[k·D]  decimation to the output rate: output sample k of the run reads the filter's
+//         value at tick k·D (D = 1 + SMPLRT_DIV on the MPU-9250, 1 on the LSM9DS1), as the chip's
+//         output register does. At the output rate this is AR(1): lag-1 correlation a^D.
+// The state is advanced lazily and cached: reads are monotonic in time, so each internal tick is
+// computed once. A request for an earlier sample recomputes from the run start (same values).
+// start() begins a new run (enable, rate, filter or σ change) with a fresh key: the noise of a
+// run depends only on (seed, run number, tick, axis).
+class FilteredNoise {
+ public:
+  // Output sample `origin` + k (k ≥ 0) reads tick k·decimation.
+  void start(uint64_t seed, uint64_t run, double internal_hz, unsigned decimation, double bandwidth_hz,
+             double sigma, uint64_t origin = 0);
+  bool same(double internal_hz, unsigned decimation, double bandwidth_hz, double sigma) const {
+    return internal_hz == internal_hz_ && decimation == d_ && bandwidth_hz == bw_hz_ && sigma == sigma_;
+  }
+  double sigma() const { return sigma_; }
+  double pole() const { return a_; }
+  // The theoretical lag-1 autocorrelation of consecutive output samples: a^D.
+  double output_lag1() const;
+  // The noise [3] of output sample n (n ≥ origin) of the current timeline run.
+  Eigen::Vector3d at(uint64_t n);
+
+ private:
+  void advance_to(uint64_t tick);
+  uint64_t key_ = 0, origin_ = 0, tick_ = 0;
+  double internal_hz_ = 0, bw_hz_ = 0, sigma_ = 0, a_ = 0, b_ = 0;
+  unsigned d_ = 1;
+  bool primed_ = false;
+  Eigen::Vector3d y_ = Eigen::Vector3d::Zero();
+};
 
 // Round to the nearest LSB and clamp to int16, as the chip's output register does.
 std::array<int16_t, 3> quantize(const Eigen::Vector3d& a_mps2, double mps2_per_lsb);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <set>
 
+#include <spdlog/fmt/fmt.h>
+
 #include "e2e_support.hpp"
 #include "sequencer/record_json.hpp"
 
@@ -92,7 +94,8 @@ TEST(CrossAxis, ThreePercentXYFailsCrossAxisXYOnly) {
   ASSERT_TRUE(c.range);
   EXPECT_EQ((*c.range)[0], -2);
   EXPECT_EQ((*c.range)[1], 2);
-  EXPECT_NE(c.message.find("cross_axis_xy = +2.9"), std::string::npos) << c.message;  // 3/√(1 + 0.03²) %
+  EXPECT_NE(c.message.find(fmt::format("cross_axis_xy = {:+.2f} % (cosine between the x and y", c.value)), std::string::npos)
+      << c.message;  // ≈ 3/√(1 + 0.03²) %, the value pinned above
   EXPECT_NE(c.message.find("limit ±2 %"), std::string::npos) << c.message;
   // Bias and scale still recovered with the cross term present.
   for (int k = 0; k < 3; ++k) {
