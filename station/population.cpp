@@ -45,6 +45,11 @@ Part draw_in_spec(config::ChipModel model, const config::SpecConfig& spec, uint6
     p.device.scale_factor[k] = 1 + us * e.sensitivity_tol_pct[k] / 100;
     p.device.misalignment_deg[k] = 0.2 * u(3 * k + 2);
   }
+  // Cross-axis terms C_ij within ±tol/2 each, so every pair's non-orthogonality (≈ C_ij + C_ji,
+  // what the fit sees and cross_axis_* judges) lies within the datasheet's ±tol. The y–z pair too,
+  // though no Z+Y schedule can observe it. None at the corners (bias and scale only).
+  if (corner < 0)
+    for (unsigned c = 0; c < 6; ++c) p.device.cross_axis_pct[c] = 0.5 * e.cross_axis_tol_pct * u(9 + c);
   p.detail = corner >= 0 ? "corner " + std::to_string(corner) : "uniform";
   return p;
 }

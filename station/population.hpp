@@ -28,8 +28,8 @@ struct Part {
 double population_uniform(uint64_t seed, uint64_t k);
 
 // A part drawn uniformly inside the recipe's effective specification (the datasheet with the recipe's
-// overrides): bias within ±tol, sensitivity within ±tol, cross-axis non-orthogonality of the pairs a
-// Z+Y schedule observes within ±tol, datasheet noise, mounting misalignment within ±0.2°.
+// overrides): bias within ±tol, sensitivity within ±tol, cross-axis terms within ±tol/2 each (so
+// each pair's non-orthogonality is within ±tol), datasheet noise, mounting misalignment within ±0.2°.
 // `corner` ≥ 0 instead puts bias and sensitivity at 99 % of ±tol with the sign pattern of its bits.
 Part draw_in_spec(config::ChipModel model, const config::SpecConfig& spec, uint64_t seed, uint64_t index,
                   int corner = -1);

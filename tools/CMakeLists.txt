@@ -11,3 +11,9 @@ target_link_libraries(tumblerig_gen PRIVATE tr_config)
 add_executable(tumblerig_population population.cpp)
 target_link_libraries(tumblerig_population PRIVATE tr_station tr_config tr_sensors)
 target_compile_definitions(tumblerig_population PRIVATE TUMBLERIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Screening power: a fault-injected population through the real sequencer, a confusion matrix per
+# defect kind (README, "Screening power").
+add_executable(tumblerig_screening_power screening_power.cpp)
+target_link_libraries(tumblerig_screening_power PRIVATE tr_station tr_config tr_sensors)
+target_compile_definitions(tumblerig_screening_power PRIVATE TUMBLERIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -84,10 +84,11 @@ const std::vector<DefectKind>& kinds() {
          p.detail = std::string("saturation_") + kAxis[axis];
          p.expected = std::string("saturation_") + kAxis[axis];
        }},
-      {"self_test", "self-test response out of its window (0.3x or 3x the part's)",
+      {"self_test", "self-test response out of its window (0.1x or 3x the part's)",
        [](station::Part& p, const sensors::EffectiveSpec&, const sensors::DatasheetSpec&, int i, double) {
-         p.device.faults.self_test_gain = i % 2 ? 3.0 : 0.3;
-         p.detail = i % 2 ? "self-test 3x" : "self-test 0.3x";
+         // 0.1x: below both windows (MPU-9250 0.5..1.5 x trim; the LSM9DS1's 70..1500 mg passes 0.3x).
+         p.device.faults.self_test_gain = i % 2 ? 3.0 : 0.1;
+         p.detail = i % 2 ? "self-test 3x" : "self-test 0.1x";
          p.expected = "self_test_*";
        }},
       {"nack", "a chip NACKing intermittently (0.1..1 % of transactions)",
@@ -193,14 +194,25 @@ int main(int argc, char** argv) {
       r.passed += o == sequencer::Outcome::pass;
       r.other_fail += o == sequencer::Outcome::fail;
       r.error += o == sequencer::Outcome::error;
-      if (o != sequencer::Outcome::pass) escapes.push_back("in_spec rejected: " + sp.record.error);
+      if (o != sequencer::Outcome::pass) {
+        std::string why = sp.record.error;
+        for (const auto& c : sp.record.checks)
+          if (!c.passed) why += (why.empty() ? "" : "; ") + (c.message.empty() ? c.name : c.message);
+        escapes.push_back("in_spec " + config::to_string(sp.part.device.model) + " rejected: " + why);
+      }
       continue;
     }
     if (caught_as_expected(sp)) ++r.caught;
     else if (o == sequencer::Outcome::fail) ++r.other_fail;
     else if (o == sequencer::Outcome::pass) ++r.passed;
     else ++r.error;
-    if (!caught_as_expected(sp)) escapes.push_back(sp.part.detail + " -> " + sequencer::to_string(o));
+    if (!caught_as_expected(sp)) {
+      std::string why = sp.record.error;
+      for (const auto& c : sp.record.checks)
+        if (!c.passed) why += (why.empty() ? "" : "; ") + c.name;
+      escapes.push_back(config::to_string(sp.part.device.model) + " " + sp.part.detail + " -> " +
+                        sequencer::to_string(o) + (why.empty() ? "" : " (" + why + ")"));
+    }
   }
 
   std::printf("recipe %s, seed %llu: %zu parts in %d runs (%d bad per fixture), %d runs with a rig check ERROR\n\n",
