@@ -20,6 +20,10 @@ const Field& Table::at(std::string_view key) const {
   throw std::out_of_range("config table " + name + " has no key " + std::string(key));
 }
 
+namespace {
+constexpr const char* kCross3Expected = "a 3×3 array [[0, xy, xz], [yx, 0, yz], [zx, zy, 0]] of numbers";
+}  // namespace
+
 std::string missing_expected(const Field& f) {
   switch (f.type) {
     case Type::number: return f.range.describe(false);
@@ -30,6 +34,7 @@ std::string missing_expected(const Field& f) {
     case Type::string: return "a string";
     case Type::choice: return quoted_list(f.choices);
     case Type::vec3: return "an array [x, y, z] of 3 numbers";
+    case Type::cross3: return kCross3Expected;
     case Type::i2c_address: return "a 7-bit I2C address such as \"0x68\"";
     case Type::byte: return "a byte such as \"0x71\"";
     case Type::object:
@@ -78,6 +83,28 @@ std::optional<json> read_value(const json& j, const std::string& pointer, Issues
       return v ? std::optional<json>(f.choices[*v]) : std::nullopt;
     }
     case Type::vec3: return as_json(read_vec3(j, pointer, issues, f.range));
+    case Type::cross3: {
+      if (!j.is_array() || j.size() != 3 || !std::all_of(j.begin(), j.end(), [](const json& r) {
+            return r.is_array() && r.size() == 3;
+          })) {
+        issues.expected(pointer, kCross3Expected, j);
+        return std::nullopt;
+      }
+      bool ok = true;
+      for (std::size_t i = 0; i < 3; ++i)
+        for (std::size_t k = 0; k < 3; ++k) {
+          const std::string at = pointer_append(pointer_append(pointer, i), k);
+          if (i == k) {
+            if (!j[i][k].is_number() || j[i][k].get<double>() != 0) {
+              issues.expected(at, "0 (the diagonal: an axis's own sensitivity is scale_factor)", j[i][k]);
+              ok = false;
+            }
+          } else if (!read_number(j[i][k], at, issues, f.range)) {
+            ok = false;
+          }
+        }
+      return ok ? std::optional<json>(j) : std::nullopt;
+    }
     case Type::i2c_address: return as_json(read_i2c_address(j, pointer, issues));
     case Type::byte: return as_json(read_byte(j, pointer, issues));
     case Type::object:

@@ -28,6 +28,7 @@ enum class Type {
   string,  // optionally with `pattern` or `min_length`
   choice,  // one of `choices`
   vec3,    // [x, y, z], each within `range`
+  cross3,  // [[0, xy, xz], [yx, 0, yz], [zx, zy, 0]]: off-diagonals within `range`, diagonal 0
   i2c_address,
   byte,
   object,  // `table` describes it

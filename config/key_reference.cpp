@@ -32,6 +32,7 @@ std::string type_of(const Field& f) {
     case Type::string: return "string";
     case Type::choice: return "choice";
     case Type::vec3: return "[x, y, z]";
+    case Type::cross3: return "[[0, xy, xz], [yx, 0, yz], [zx, zy, 0]]";
     case Type::i2c_address: return "I2C address";
     case Type::byte: return "byte";
     case Type::object: return "`" + f.table->name + "`";
@@ -52,6 +53,7 @@ std::string allowed(const Field& f) {
   switch (f.type) {
     case Type::number:
     case Type::vec3: return range(f.range);
+    case Type::cross3: return "off-diagonal " + range(f.range) + ", diagonal 0";
     case Type::integer: {
       if (f.values.empty()) return range(f.range);
       std::vector<std::string> v;

@@ -171,32 +171,27 @@ const Table& sim_faults_table() {
   return t;
 }
 
-// Cross-axis terms C_ij [%]: output on axis i per unit specific force along axis j, relative to
-// axis i's own sensitivity. Stored in SimDeviceConfig::cross_axis_pct in the order of kCrossKeys.
-const Table& cross_axis_table() {
-  static const char* const kCrossKeys[6] = {"xy", "xz", "yx", "yz", "zx", "zy"};
-  static const Table t = [] {
-    Table tb{"cross_axis",
-             "Cross-axis sensitivity of a simulated chip: C_ij in %, the output on axis i per unit specific force "
-             "along axis j (relative to axis i's sensitivity). The chip reads diag(s)·(I + C)·M·f + b + n.",
-             {},
-             nullptr};
-    for (std::size_t i = 0; i < 6; ++i) {
-      const std::string k = kCrossKeys[i];
-      Field f{.key = k, .unit = "%", .range = Range::closed(-20, 20),
-              .description = std::string("C_") + k + ": output on " + k[0] + " per unit force along " + k[1] +
-                             ", in % of " + k[0] + "'s sensitivity."};
-      f.assign = [i](void* obj, const nlohmann::json& v) { (*static_cast<std::array<double, 6>*>(obj))[i] = v.get<double>(); };
-      f.get = [i](const void* obj) { return nlohmann::json((*static_cast<const std::array<double, 6>*>(obj))[i]); };
-      tb.fields.push_back(std::move(f));
-    }
-    tb.default_of = [](const Field& f) {
-      static const std::array<double, 6> fresh{};
-      return f.get ? f.get(&fresh) : nlohmann::json();
-    };
-    return tb;
-  }();
-  return t;
+// Cross-axis terms as the datasheets give them: C_ij, the output on axis i per unit specific force
+// along axis j relative to axis i's sensitivity, as fractions in a matrix whose row is the output
+// axis. Stored in SimDeviceConfig::cross_axis_pct (%, order xy, xz, yx, yz, zx, zy).
+Field cross_axis_field() {
+  Field f{.key = "cross_axis", .type = Type::cross3, .range = Range::closed(-0.2, 0.2), .default_text = "all 0",
+          .description = "Cross-axis sensitivity C_ij as fractions, [[0, xy, xz], [yx, 0, yz], [zx, zy, 0]] (row = output "
+                         "axis: C_xy is the output on x per unit force along y, relative to x's sensitivity); each "
+                         "within ±0.2. The chip reads diag(s)·(I + C)·M·f + b + n, M the mounting rotation "
+                         "(misalignment_deg). A |g| fit sees only the sensing axes' non-orthogonality ≈ C_ij + C_ji."};
+  static constexpr int kRow[6] = {0, 0, 1, 1, 2, 2}, kCol[6] = {1, 2, 0, 2, 0, 1};
+  f.assign = [](void* obj, const nlohmann::json& v) {
+    auto& c = static_cast<SimDeviceConfig*>(obj)->cross_axis_pct;
+    for (int t = 0; t < 6; ++t) c[t] = 100 * v[kRow[t]][kCol[t]].get<double>();
+  };
+  f.get = [](const void* obj) {
+    const auto& c = static_cast<const SimDeviceConfig*>(obj)->cross_axis_pct;
+    nlohmann::json m = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    for (int t = 0; t < 6; ++t) m[kRow[t]][kCol[t]] = c[t] / 100;
+    return m;
+  };
+  return f;
 }
 
 const Table& sim_device_table() {
@@ -221,12 +216,7 @@ const Table& sim_device_table() {
           field(&D::misalignment_deg, {.key = "misalignment_deg", .type = Type::vec3, .unit = "deg",
                                       .range = Range::closed(-10, 10),
                                       .description = "Small rotation of the sensing axes about x, y, z."}),
-          object_field(&D::cross_axis_pct,
-                       {.key = "cross_axis_pct", .unit = "%", .default_text = "all 0",
-                        .description = "Cross-axis terms C_ij {\"xy\", \"xz\", \"yx\", \"yz\", \"zx\", \"zy\"} "
-                                       "in %, each within ±20 (left out: 0). A |g| fit sees only the sensing axes' "
-                                       "non-orthogonality ≈ C_ij + C_ji.",
-                        .table = &cross_axis_table()}),
+          cross_axis_field(),
           field(&D::absent, {.key = "absent", .type = Type::boolean,
                             .description = "Simulate a missing chip (NACK)."}),
           field(&D::who_am_i, {.key = "who_am_i", .type = Type::byte, .default_text = "the model's",
@@ -309,7 +299,7 @@ const Table& rig_table() {
 
 std::vector<const Table*> rig_tables() {
   return {&rig_table(),        &axis_table(),         &line_table(),           &sim_device_table(),
-          &cross_axis_table(), &sim_faults_table(), &stuck_fault_table(), &saturation_fault_table(),
+          &sim_faults_table(), &stuck_fault_table(), &saturation_fault_table(),
           &sim_world_table()};
 }
 

@@ -94,6 +94,15 @@ class Generator {
       case Type::choice: return ojson{{"enum", f.choices}};
       case Type::vec3:
         return ojson{{"type", "array"}, {"minItems", 3}, {"maxItems", 3}, {"items", numbers_schema(f.range)}};
+      case Type::cross3: {
+        // Rows [0, xy, xz], [yx, 0, yz], [zx, zy, 0]: the diagonal is 0, the rest within the range.
+        auto row = [&](int zero) {
+          ojson items = ojson::array();
+          for (int k = 0; k < 3; ++k) items.push_back(k == zero ? ojson{{"const", 0}} : numbers_schema(f.range));
+          return ojson{{"type", "array"}, {"prefixItems", items}, {"minItems", 3}, {"maxItems", 3}};
+        };
+        return ojson{{"type", "array"}, {"prefixItems", {row(0), row(1), row(2)}}, {"minItems", 3}, {"maxItems", 3}};
+      }
       case Type::i2c_address:
         defs["i2c_address"] = ojson{
             {"description", "7-bit I2C address 0x03..0x77, as a hex string \"0x68\" or an integer 104."},

@@ -51,8 +51,8 @@ TEST(RecipeParser, PaperProcedureFixture) {
   EXPECT_EQ(r.segments[1].angles_deg, fifteen_degree_stops());
   EXPECT_EQ(r.capture.samples, 500);
   EXPECT_DOUBLE_EQ(r.capture.rate_hz, 100);
-  EXPECT_DOUBLE_EQ(r.limits.g_norm_std_max_mps2, 1.0);
-  EXPECT_DOUBLE_EQ(r.limits.g_norm_corrected_std_max_mps2, 0.40);
+  EXPECT_DOUBLE_EQ(r.limits.g_norm_std_max_mps2, 0.92);  // from `tumblerig limits` (README)
+  EXPECT_DOUBLE_EQ(r.limits.g_norm_corrected_std_max_mps2, 0.37);
 }
 
 TEST(RecipeParser, Eol8DutFixture) {
@@ -71,8 +71,8 @@ TEST(RecipeParser, Eol8DutFixture) {
   }
   EXPECT_EQ(r.segments[0].angles_deg, fifteen_degree_stops());
   EXPECT_EQ(r.capture.samples, 500);
-  EXPECT_DOUBLE_EQ(r.limits.g_norm_std_max_mps2, 1.0);
-  EXPECT_DOUBLE_EQ(r.limits.g_norm_corrected_std_max_mps2, 0.40);
+  EXPECT_DOUBLE_EQ(r.limits.g_norm_std_max_mps2, 0.92);
+  EXPECT_DOUBLE_EQ(r.limits.g_norm_corrected_std_max_mps2, 0.37);
 }
 
 TEST(RecipeParser, DefaultsAreFilled) {

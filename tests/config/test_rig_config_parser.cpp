@@ -89,7 +89,7 @@ TEST(RigConfig, SimOptionalDeviceKeysAndTunables) {
     "kind": "sim", "seed": 18446744073709551615,
     "devices": [{"bus": "i2c-1", "address": "0x68", "model": "mpu9250", "bias_mps2": [0, 0, 0],
                  "scale_factor": [1.01, 0.99, 1], "noise_ug_per_rthz": 300, "misalignment_deg": [0.5, -0.2, 0],
-                 "cross_axis_pct": {"xy": 1.5, "zx": -2},
+                 "cross_axis": [[0, 0.015, 0], [0, 0, 0], [-0.02, 0, 0]],
                  "absent": true, "who_am_i": "0x73"},
                 {"bus": "i2c-1", "address": "0x69", "model": "mpu9250", "who_am_i": 113}],
     "sim": {"initial_angle_deg": -10, "backlash_deg": 0, "home_switch_width_deg": 2, "ringing_deg": 0, "ringing_tau_s": 0.2}
@@ -99,7 +99,10 @@ TEST(RigConfig, SimOptionalDeviceKeysAndTunables) {
   EXPECT_EQ(d.scale_factor, (std::array<double, 3>{1.01, 0.99, 1}));
   EXPECT_DOUBLE_EQ(*d.noise_ug_per_rthz, 300);
   EXPECT_EQ(d.misalignment_deg, (std::array<double, 3>{0.5, -0.2, 0}));
-  EXPECT_EQ(d.cross_axis_pct, (std::array<double, 6>{1.5, 0, 0, 0, -2, 0}));  // xy, xz, yx, yz, zx, zy
+  // fractions in the file, % inside: xy, xz, yx, yz, zx, zy
+  EXPECT_NEAR(d.cross_axis_pct[0], 1.5, 1e-12);
+  EXPECT_NEAR(d.cross_axis_pct[4], -2, 1e-12);
+  EXPECT_EQ(d.cross_axis_pct[1], 0);
   EXPECT_EQ(rig.sim.devices[1].cross_axis_pct, (std::array<double, 6>{0, 0, 0, 0, 0, 0}));
   EXPECT_TRUE(d.absent);
   EXPECT_EQ(*d.who_am_i, 0x73);
@@ -366,20 +369,25 @@ TEST(RigConfigParser, AGpioLineCanDoOneJobOnly) {
   EXPECT_NO_THROW(tr::config::parse_rig_config(j, "rig.json"));
 }
 
-TEST(RigConfig, SimCrossAxisTermsAreCheckedPerKey) {
+TEST(RigConfig, SimCrossAxisTermsAreCheckedPerElement) {
   const auto issues = issues_of([] {
     parse_rig_config(json::parse(R"({"kind": "sim", "devices": [{"bus": "i2c-1", "address": "0x68", "model": "mpu9250",
-                                     "cross_axis_pct": {"xy": 25, "yz": "1", "xx": 1}}]})"),
+                                     "cross_axis": [[0, 0.25, 0], [0, 1, "1"], [0, 0, 0]]}]})"),
                      "s.json");
   });
   EXPECT_EQ(issues, (std::vector<PointerMessage>{
-                        {"/devices/0/cross_axis_pct/xx", "unknown key; did you mean \"xy\"?"},
-                        {"/devices/0/cross_axis_pct/xy", "expected a number ≥ -20 and ≤ 20, found 25"},
-                        {"/devices/0/cross_axis_pct/yz", "expected a number ≥ -20 and ≤ 20, found \"1\""},
+                        {"/devices/0/cross_axis/0/1", "expected a number ≥ -0.2 and ≤ 0.2, found 0.25"},
+                        {"/devices/0/cross_axis/1/1",
+                         "expected 0 (the diagonal: an axis's own sensitivity is scale_factor), found 1"},
+                        {"/devices/0/cross_axis/1/2", "expected a number ≥ -0.2 and ≤ 0.2, found \"1\""},
                     }));
-  EXPECT_FALSE(issues_of([] {
-                 parse_rig_config(json::parse(R"({"kind": "sim", "devices": [{"bus": "i2c-1", "address": "0x68",
-                                                  "model": "mpu9250", "cross_axis_pct": [1, 2]}]})"),
-                                  "s.json");
-               }).empty());
+  const auto shape = issues_of([] {
+    parse_rig_config(json::parse(R"({"kind": "sim", "devices": [{"bus": "i2c-1", "address": "0x68",
+                                     "model": "mpu9250", "cross_axis": [1, 2]}]})"),
+                     "s.json");
+  });
+  ASSERT_EQ(shape.size(), 1u);
+  EXPECT_EQ(shape[0].first, "/devices/0/cross_axis");
+  EXPECT_NE(shape[0].second.find("a 3×3 array [[0, xy, xz], [yx, 0, yz], [zx, zy, 0]]"), std::string::npos)
+      << shape[0].second;
 }

@@ -29,6 +29,6 @@ TEST(Schemas, RecipeSchemaPinsTheContractKeys) {
     EXPECT_TRUE(sim.contains(k)) << k;
   const json& dev = r.at("$defs").at("sim_device").at("properties");
   for (const char* k : {"bus", "address", "model", "bias_mps2", "scale_factor", "noise_ug_per_rthz",
-                        "misalignment_deg", "cross_axis_pct", "absent", "who_am_i"})
+                        "misalignment_deg", "cross_axis", "absent", "who_am_i"})
     EXPECT_TRUE(dev.contains(k)) << k;
 }
