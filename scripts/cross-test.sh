@@ -66,7 +66,9 @@ cmake -S . -B "$build" -DCMAKE_TOOLCHAIN_FILE="$PWD/cmake/toolchains/$arch.cmake
       -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 tr_hint "the $arch build failed: see the compiler's message above (test_int_widths: a time or step count is not 64 bits)"
 t0=$(tr_now)
-cmake --build "$build" -j2 --target tumblerig tumblerig_gen test_hal test_sim test_rig test_sensors test_config test_sequencer test_e2e
+cmake --build "$build" -j2 --target tumblerig tumblerig_gen test_hal test_sim test_rig test_sensors test_config test_sequencer test_e2e tumblerig_screening_power
 echo "cross-test: $arch build: $(tr_elapsed "$t0") s; $(file -b "$build/app/tumblerig" 2>/dev/null | cut -d, -f1-2 || true)" >&2
 tr_hint "a unit test failed under $qemu: ctest's summary above names it"
-ctest --test-dir "$build" -L 'unit|e2e' -E '^(Throughput|Golden)\.' --output-on-failure --no-tests=error -j2 "$@"
+# Label mc (the 400-run uncertainty Monte Carlo, ≈ 80 s natively) stays out: it checks statistics,
+# not the target's arithmetic, which the rest covers, and under qemu it would take most of CI's time.
+ctest --test-dir "$build" -L 'unit|e2e' -LE mc -E '^(Throughput|Golden)\.' --output-on-failure --no-tests=error -j2 "$@"

@@ -20,3 +20,10 @@ target_compile_definitions(mc_uncertainty_coverage PRIVATE TUMBLERIG_SOURCE_DIR=
 # One ctest test (add_test, not gtest_discover_tests, so that it can carry two labels).
 add_test(NAME mc_uncertainty_coverage COMMAND mc_uncertainty_coverage)
 set_tests_properties(mc_uncertainty_coverage PROPERTIES LABELS "e2e;mc" TIMEOUT 900)
+
+# The screening-power bar on a small population (512 parts: 16 bad parts per defect kind among
+# in-spec ones): every bad part caught by the check named after its defect, ≤ 1 % of good parts
+# rejected. The README's figures come from the full benchmark (60 per kind).
+add_test(NAME screening_power_bar COMMAND tumblerig_screening_power
+                                   --per-kind 16 --seed 11)
+set_tests_properties(screening_power_bar PROPERTIES LABELS e2e TIMEOUT 600)
