@@ -70,6 +70,7 @@ struct Limits {
   double g_norm_corrected_std_max_mps2 = 0;  // after eq. 3
   std::optional<double> g_norm_corrected_mean_tol_mps2;  // |mean corrected |g| − g_local| ≤ tol
   std::optional<double> offset_abs_max_mps2;             // |a_k| per axis ≤ max
+  std::optional<double> temperature_drift_max_c;         // die temperature change over the run ≤ max
 };
 
 // Which estimate of bias and sensitivity the parameter checks judge: the full six-parameter fit

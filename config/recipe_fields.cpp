@@ -113,6 +113,12 @@ const Table& limits_table() {
           field(&Limits::offset_abs_max_mps2,
                {.key = "offset_abs_max_mps2", .unit = "m/s²", .range = kLimitRange, .default_text = "not checked",
                 .description = "Maximum |offset| per axis."}),
+          field(&Limits::temperature_drift_max_c,
+               {.key = "temperature_drift_max_c", .unit = "°C", .range = Range::above_upto(0, 100),
+                .default_text = "not checked",
+                .description = "Maximum change of each DUT's die temperature (its own sensor, read at every stop) "
+                               "over the run: check temperature_drift. A part that warms through the sweep "
+                               "moves its bias by tempco × ΔT while the stops are taken."}),
       },
       defaults_from<Limits>()};
   return t;

@@ -68,7 +68,12 @@ struct SimDeviceConfig {
   std::array<double, 3> bias_mps2{0, 0, 0};
   std::array<double, 3> scale_factor{1, 1, 1};
   std::array<double, 3> misalignment_deg{0, 0, 0};  // small rotation of the sensing axes: about x, y, z
-  std::array<double, 6> cross_axis_pct{0, 0, 0, 0, 0, 0};  // C_ij in %, order xy, xz, yx, yz, zx, zy
+  std::array<double, 6> cross_axis_pct{0, 0, 0, 0, 0, 0};
+  // Temperature coefficients against the die temperature's difference from 25 °C (where the
+  // datasheets specify bias and sensitivity): bias moves by tempco·ΔT, each axis's output by
+  // (1 + tempco·ΔT).
+  std::array<double, 3> bias_tempco_mps2_per_c{0, 0, 0};
+  std::array<double, 3> scale_tempco_per_c{0, 0, 0};  // C_ij in %, order xy, xz, yx, yz, zx, zy
   std::optional<double> noise_ug_per_rthz;          // default: datasheet
   bool absent = false;                              // simulate a missing chip (NACK)
   std::optional<uint8_t> who_am_i;                  // simulate a wrong chip
@@ -86,6 +91,11 @@ struct SimWorldConfig {
   double ringing_deg = 0.05;           // table oscillation amplitude right after a move
   double ringing_tau_s = 0.08;         // its decay time constant
   unsigned missed_step_every = 0;      // fault: the motor stalls on every Nth step (0 = never)
+  // Die temperature of every simulated chip: ambient at power-up (sim time 0), warming by
+  // die_warmup_c towards its steady state with time constant die_warmup_tau_s (self-heating).
+  double ambient_c = 25.0;
+  double die_warmup_c = 4.0;
+  double die_warmup_tau_s = 180.0;
 };
 
 struct RigConfig {

@@ -213,6 +213,14 @@ const Table& sim_device_table() {
           field(&D::noise_ug_per_rthz, {.key = "noise_ug_per_rthz", .unit = "µg/√Hz",
                                        .range = Range::above_upto(0, 100000), .default_text = "the datasheet's",
                                        .description = "Noise density."}),
+          field(&D::bias_tempco_mps2_per_c,
+               {.key = "bias_tempco_mps2_per_c", .type = Type::vec3, .unit = "m/s² per °C", .range = Range::closed(-0.1, 0.1),
+                .description = "Zero-g offset change per °C of die temperature away from 25 °C [x, y, z] (MPU-9250 "
+                               "datasheet: within ±1.5 mg/°C = ±0.0147 m/s²/°C)."}),
+          field(&D::scale_tempco_per_c,
+               {.key = "scale_tempco_per_c", .type = Type::vec3, .unit = "1/°C", .range = Range::closed(-0.01, 0.01),
+                .description = "Relative sensitivity change per °C away from 25 °C [x, y, z] (MPU-9250 datasheet: "
+                               "within ±0.026 %/°C = ±0.00026/°C)."}),
           field(&D::misalignment_deg, {.key = "misalignment_deg", .type = Type::vec3, .unit = "deg",
                                       .range = Range::closed(-10, 10),
                                       .description = "Small rotation of the sensing axes about x, y, z."}),
@@ -250,6 +258,13 @@ const Table& sim_world_table() {
                                        .range = Range::closed(0, 1000000),
                                        .description = "Fault: the motor stalls on every Nth STEP pulse (0 = never), "
                                                       "so the table lags its commanded angle."}),
+          field(&W::ambient_c, {.key = "ambient_c", .unit = "°C", .range = Range::closed(-40, 85),
+                               .description = "Die temperature of every simulated chip at power-up (sim time 0)."}),
+          field(&W::die_warmup_c, {.key = "die_warmup_c", .unit = "°C", .range = Range::closed(0, 30),
+                                  .description = "Self-heating: the die warms by this much above ambient, "
+                                                 "exponentially."}),
+          field(&W::die_warmup_tau_s, {.key = "die_warmup_tau_s", .unit = "s", .range = Range::above_upto(0, 36000),
+                                      .description = "Time constant of that warm-up."}),
       },
       defaults_from<W>()};
   return t;

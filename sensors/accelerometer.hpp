@@ -89,6 +89,11 @@ class Accelerometer {
   // found it, so a configured chip stays configured. Sleeps only through the clock. A transfer
   // error or a missing data-ready throws DeviceError (after a best-effort restore); an out-of-window
   // response is a result with passed = false, not an exception. Not while streaming (logic_error).
+  // The die temperature from the chip's own sensor [°C], read once; none for a chip without one.
+  // I2C errors throw DeviceError like every other read. Not while streaming (the LSM9DS1's FIFO
+  // reads go through the output registers, the temperature does not, but one rule for both).
+  virtual std::optional<double> read_temperature_c() { return std::nullopt; }
+
   // Default: a chip without self-test (supported = false).
   virtual SelfTestResult self_test() {
     SelfTestResult r;

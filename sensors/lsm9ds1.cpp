@@ -91,6 +91,12 @@ Lsm9ds1::Table Lsm9ds1::config_table(const Plan& p) {
 
 // Procedure and limits: ST's lsm9ds1_self_test.c (STMicroelectronics/STMems_Standard_C_drivers,
 // lsm9ds1_STdC/examples); see lsm9ds1_registers.hpp.
+std::optional<double> Lsm9ds1::read_temperature_c() {
+  std::array<uint8_t, 2> b{};
+  with_context(*this, "reading the temperature", [&] { dev_.read(addr(Register::OUT_TEMP_L), b); });
+  return static_cast<int16_t>(b[0] | (b[1] << 8)) / 16.0 + 25.0;
+}
+
 SelfTestResult Lsm9ds1::self_test() {
   if (streaming_) throw std::logic_error(describe() + ": self_test() while streaming");
   using namespace reg;

@@ -39,6 +39,7 @@ class Lsm9ds1 final : public TableDriver<Lsm9ds1, Lsm9ds1Plan, lsm9ds1::Register
   // CTRL_REG1_G, CTRL_REG5_XL, CTRL_REG6_XL, CTRL_REG8, CTRL_REG9 and CTRL_REG10; works configured
   // or not. Takes about 0.85 s.
   SelfTestResult self_test() override;
+  std::optional<double> read_temperature_c() override;
 
   // The chip settings for a request (pure). Throws std::invalid_argument for a range other than
   // 2/4/8/16 g or a non-positive rate or bandwidth.

@@ -12,6 +12,7 @@ namespace tr::sensors::lsm9ds1 {
 enum class Register : uint8_t {
   WHO_AM_I = 0x0F,
   CTRL_REG1_G = 0x10,
+  OUT_TEMP_L = 0x15,  // little-endian int16 (12 bits sign-extended): T = OUT_TEMP / 16 + 25 °C (Table 5)
   STATUS_REG_MIRROR = 0x17,  // same content as STATUS_REG
   CTRL_REG5_XL = 0x1F,
   CTRL_REG6_XL = 0x20,

@@ -90,6 +90,12 @@ Mpu9250::Table Mpu9250::config_table(const Plan& p) {
   }};
 }
 
+std::optional<double> Mpu9250::read_temperature_c() {
+  std::array<uint8_t, 2> b{};
+  with_context(*this, "reading the temperature", [&] { dev_.read(addr(Register::TEMP_OUT_H), b); });
+  return static_cast<int16_t>((b[0] << 8) | b[1]) / 333.87 + 21.0;
+}
+
 std::array<uint16_t, 3> Mpu9250::read_offset_words() {
   std::array<uint16_t, 3> w{};
   with_context(*this, "reading accel offset registers", [&] {

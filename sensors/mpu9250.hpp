@@ -49,6 +49,7 @@ class Mpu9250 final : public TableDriver<Mpu9250, Mpu9250Plan, mpu9250::Register
   // Saves and restores SMPLRT_DIV, CONFIG, ACCEL_CONFIG(2), INT_ENABLE, FIFO_EN, USER_CTRL and
   // PWR_MGMT_1/2; works configured or not. Takes about 0.65 s.
   SelfTestResult self_test() override;
+  std::optional<double> read_temperature_c() override;
 
   // The chip settings for a request (pure). Throws std::invalid_argument for a range other than
   // 2/4/8/16 g or a non-positive rate or bandwidth.

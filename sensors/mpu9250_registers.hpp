@@ -23,6 +23,7 @@ enum class Register : uint8_t {
   INT_STATUS = 0x3A,
   ACCEL_XOUT_H = 0x3B,  // ..ACCEL_ZOUT_L = 0x40, big-endian int16 x, y, z
   ACCEL_ZOUT_L = 0x40,
+  TEMP_OUT_H = 0x41,  // big-endian int16: T = TEMP_OUT / 333.87 + 21 °C (PS rev 1.0 §3.4.2, RM §4.23)
   USER_CTRL = 0x6A,
   PWR_MGMT_1 = 0x6B,
   PWR_MGMT_2 = 0x6C,

@@ -27,6 +27,9 @@ struct StopResult {
   // Time from the end of the move to the start of the capture (blind settle + stillness gate); none
   // when analysed from a recorded capture.
   std::optional<double> settle_s;
+  // The die temperature read from the chip's sensor right after the capture; none for a chip
+  // without one, or when analysed from a recorded capture.
+  std::optional<double> temperature_c;
 };
 
 struct MeanStd {

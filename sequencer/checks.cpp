@@ -362,6 +362,25 @@ std::vector<Check> judge_defects(const DeviceAnalysis& a, double g, double mps2_
   return out;
 }
 
+std::vector<Check> judge_temperature(const DeviceAnalysis& a, const config::Limits& limits, double lsb_c) {
+  if (!limits.temperature_drift_max_c) return {};
+  double lo = INFINITY, hi = -INFINITY;
+  std::string at_lo, at_hi;
+  for (const auto& seg : a.segments)
+    for (const auto& st : seg.stops) {
+      if (!st.temperature_c) continue;
+      const std::string where = fmt::format("{} {:g}°", config::to_char(seg.axis), st.angle_deg);
+      if (*st.temperature_c < lo) lo = *st.temperature_c, at_lo = where;
+      if (*st.temperature_c > hi) hi = *st.temperature_c, at_hi = where;
+    }
+  if (!(hi >= lo)) return {};
+  Check c = at_most("temperature_drift", "", hi - lo, *limits.temperature_drift_max_c, lsb_c / std::sqrt(6.0));
+  c.units = "degC";
+  c.message = fmt::format("temperature_drift = {:.2f} °C ({:.2f} °C at {} to {:.2f} °C at {}), limit {:g} °C", hi - lo,
+                          lo, at_lo, hi, at_hi, *limits.temperature_drift_max_c);
+  return {c};
+}
+
 bool all_passed(const std::vector<Check>& checks) {
   for (const auto& c : checks)
     if (!c.passed) return false;

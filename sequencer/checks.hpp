@@ -61,6 +61,11 @@ std::vector<Check> judge_self_test(const sensors::SelfTestResult& st, config::Ch
 // `g_local_mps2` is the recipe's g (the geometry's span); `mps2_per_lsb` ≤ 0 leaves saturation out.
 std::vector<Check> judge_defects(const DeviceAnalysis& a, double g_local_mps2, double mps2_per_lsb);
 
+// temperature_drift: the change of the die temperature over the run's stops (max − min), against
+// limits.temperature_drift_max_c; none without that limit or without temperatures (a recorded
+// capture). `lsb_c`: the sensor's resolution, for u (a difference of two readings: lsb/√6).
+std::vector<Check> judge_temperature(const DeviceAnalysis& a, const config::Limits& limits, double lsb_c);
+
 bool all_passed(const std::vector<Check>& checks);
 
 }  // namespace tr::sequencer

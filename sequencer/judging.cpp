@@ -71,6 +71,9 @@ void judge_device(DeviceRecord& d, const config::Recipe& recipe) {
       d.checks.push_back(std::move(c));
   }
   for (auto& c : judge_defects(d.analysis, recipe.gravity_mps2, d.mps2_per_lsb)) d.checks.push_back(std::move(c));
+  // The temperature sensors' resolution: MPU-9250 1/333.87 °C, LSM9DS1 1/16 °C.
+  const double lsb_c = d.spec.model == config::ChipModel::mpu9250 ? 1 / 333.87 : 1 / 16.0;
+  for (auto& c : judge_temperature(d.analysis, recipe.limits, lsb_c)) d.checks.push_back(std::move(c));
   d.outcome = all_passed(d.checks) ? Outcome::pass : Outcome::fail;
 }
 

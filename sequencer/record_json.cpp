@@ -167,6 +167,7 @@ json segment_json(const SegmentResult& seg) {
                      {"samples", st.samples},
                      {"n_eff", st.n_eff > 0 ? st.n_eff : static_cast<double>(st.samples)}});
     if (st.settle_s) stops.back()["settle_s"] = *st.settle_s;
+    if (st.temperature_c) stops.back()["temperature_c"] = *st.temperature_c;
   }
   return {{"axis", axis_name(seg.axis)},
           {"stops", std::move(stops)},

@@ -227,6 +227,12 @@ class Screening {
       }
       d.segments.back().stops.push_back(summarise_stop(angle, got[i].a_mps2));
       d.segments.back().stops.back().settle_s = settled_s;
+      try {  // after the capture, so the read costs the stop nothing; a failed read is a failed DUT
+        d.segments.back().stops.back().temperature_c = d.driver->read_temperature_c();
+      } catch (const std::exception& e) {
+        fail_dut(d, e.what());
+        continue;
+      }
     }
     sinks_.stop_done();
   }

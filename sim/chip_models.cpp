@@ -33,6 +33,8 @@ ErrorParams error_params(const config::SimDeviceConfig& cfg) {
   p.scale_factor = vec(cfg.scale_factor);
   p.misalignment_deg = vec(cfg.misalignment_deg);
   p.cross_axis_pct = cfg.cross_axis_pct;
+  p.bias_tempco_mps2_per_c = vec(cfg.bias_tempco_mps2_per_c);
+  p.scale_tempco_per_c = vec(cfg.scale_tempco_per_c);
   p.noise_ug_per_rthz = cfg.noise_ug_per_rthz.value_or(cfg.model == config::ChipModel::mpu9250
                                                            ? Mpu9250Model::kDefaultNoiseUgPerRtHz
                                                            : Lsm9ds1Model::kDefaultNoiseUgPerRtHz);
@@ -48,7 +50,7 @@ ErrorParams error_params(const config::SimDeviceConfig& cfg) {
 }
 
 std::shared_ptr<SimI2cTarget> make_chip_model(const config::SimDeviceConfig& cfg, const hal::Clock& clock,
-                                              ForceFn force, uint64_t seed) {
+                                              ForceFn force, uint64_t seed, const DieThermal& thermal) {
   if (!force) throw std::invalid_argument("make_chip_model: no force source");
   if (cfg.absent) return std::make_shared<AbsentChip>(cfg.bus, cfg.address);
   ErrorModel errors(error_params(cfg), seed);
@@ -56,11 +58,13 @@ std::shared_ptr<SimI2cTarget> make_chip_model(const config::SimDeviceConfig& cfg
     case config::ChipModel::mpu9250: {
       auto m = std::make_shared<Mpu9250Model>(clock, std::move(force), std::move(errors), seed, cfg.who_am_i);
       m->set_self_test_gain(cfg.faults.self_test_gain);
+      m->set_thermal(thermal);
       return m;
     }
     case config::ChipModel::lsm9ds1: {
       auto m = std::make_shared<Lsm9ds1Model>(clock, std::move(force), std::move(errors), cfg.who_am_i);
       m->set_self_test_gain(cfg.faults.self_test_gain);
+      m->set_thermal(thermal);
       return m;
     }
   }

@@ -21,8 +21,9 @@ ErrorParams error_params(const config::SimDeviceConfig& cfg);
 // in the sensor frame; `seed` keys the device's noise (and MPU-9250 factory trim): give each device
 // its own. Never null: an absent device is a target that throws hal::I2cError (no acknowledge) on
 // every transfer, exactly as the bus does for an empty address. Tests reach the model through
-// std::dynamic_pointer_cast<Mpu9250Model / Lsm9ds1Model>.
+// std::dynamic_pointer_cast<Mpu9250Model / Lsm9ds1Model>. `thermal`: the die temperature over time
+// (default: 25 °C throughout, where the tempcos do nothing).
 std::shared_ptr<SimI2cTarget> make_chip_model(const config::SimDeviceConfig& cfg, const hal::Clock& clock,
-                                              ForceFn force, uint64_t seed);
+                                              ForceFn force, uint64_t seed, const DieThermal& thermal = {});
 
 }  // namespace tr::sim

@@ -56,6 +56,17 @@ Eigen::Vector3d ErrorModel::sense(const Eigen::Vector3d& f, uint64_t k, double s
   return a;
 }
 
+double DieThermal::at(hal::Nanos t) const {
+  const double s = std::max(0.0, hal::to_seconds(t));
+  return ambient_c + rise_c * (tau_s > 0 ? 1 - std::exp(-s / tau_s) : 1.0);
+}
+
+Eigen::Vector3d ErrorModel::thermal_mps2(const Eigen::Vector3d& f, double t_c) const {
+  const double dt = t_c - kTempcoReferenceC;
+  if (dt == 0) return Eigen::Vector3d::Zero();
+  return (sm_ * f).cwiseProduct(p_.scale_tempco_per_c) * dt + p_.bias_tempco_mps2_per_c * dt;
+}
+
 Eigen::Vector3d ErrorModel::apply_faults(Eigen::Vector3d a) const {
   if (p_.saturation_axis >= 0)
     a[p_.saturation_axis] = std::clamp(a[p_.saturation_axis], -p_.saturation_mps2, p_.saturation_mps2);

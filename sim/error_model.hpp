@@ -39,7 +39,18 @@ struct ErrorParams {
   double stuck_mps2 = 0;
   int saturation_axis = -1;
   double saturation_mps2 = 0;
+  // Temperature: coefficients against ΔT = T_die − 25 °C (config::SimDeviceConfig).
+  Eigen::Vector3d bias_tempco_mps2_per_c = Eigen::Vector3d::Zero();
+  Eigen::Vector3d scale_tempco_per_c = Eigen::Vector3d::Zero();
 };
+
+// The die temperature: ambient at power-up (t = 0), then an exponential warm-up by rise_c with
+// time constant tau_s (the chip's own dissipation into the fixture).
+struct DieThermal {
+  double ambient_c = 25.0, rise_c = 0.0, tau_s = 180.0;
+  double at(hal::Nanos t) const;
+};
+inline constexpr double kTempcoReferenceC = 25.0;  // datasheet figures are given at 25 °C
 
 // Counter-based Gaussian: SplitMix64 of (seed, k, axis) -> two uniforms -> Box–Muller.
 double standard_normal(uint64_t seed, uint64_t k, unsigned axis);
@@ -65,6 +76,9 @@ class ErrorModel {
   // registers, self-test force): the stuck axis is replaced by its constant, the saturating axis
   // clipped at ±level. Identity for a healthy part.
   Eigen::Vector3d apply_faults(Eigen::Vector3d a_mps2) const;
+  // What temperature adds to the reading of force f at die temperature t_c: the bias tempco and
+  // the sensitivity tempco on the deterministic part S·M·f.
+  Eigen::Vector3d thermal_mps2(const Eigen::Vector3d& f_mps2, double t_c) const;
   uint64_t seed() const { return seed_; }
 
  private:

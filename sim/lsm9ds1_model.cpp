@@ -66,8 +66,10 @@ Eigen::Vector3d Lsm9ds1Model::self_test_force_mps2() const {
 }
 
 std::array<int16_t, 3> Lsm9ds1Model::sample(uint64_t n) const {
-  const Eigen::Vector3d f = force_(timeline_.time_of(n));
-  return quantize(errors_.apply_faults(errors_.sense(f, timeline_.global_index(n), 0.0) + noise_.at(n) +
+  const hal::Nanos t = timeline_.time_of(n);
+  const Eigen::Vector3d f = force_(t);
+  return quantize(errors_.apply_faults(errors_.sense(f, timeline_.global_index(n), 0.0) +
+                                       errors_.thermal_mps2(f, thermal_.at(t)) + noise_.at(n) +
                                        self_test_force_mps2()),
                   lsb_mps2_);
 }
@@ -123,7 +125,14 @@ void Lsm9ds1Model::fifo_clear() {
   overrun_ = false;
 }
 
-void Lsm9ds1Model::begin_transaction() { catch_up(clock_.now()); }
+void Lsm9ds1Model::begin_transaction() {
+  const hal::Nanos now = clock_.now();
+  catch_up(now);
+  const double code = std::round((thermal_.at(now) - reg::kTempOffsetC) * reg::kTempLsbPerC);
+  const auto word = static_cast<uint16_t>(static_cast<int16_t>(std::clamp(code, -2048.0, 2047.0)));
+  regs_[reg::OUT_TEMP_L] = static_cast<uint8_t>(word & 0xFF);
+  regs_[reg::OUT_TEMP_H] = static_cast<uint8_t>(word >> 8);
+}
 
 uint8_t Lsm9ds1Model::read_byte(uint8_t r) {
   if (r >= reg::OUT_X_L_XL && r <= reg::OUT_Z_H_XL) {

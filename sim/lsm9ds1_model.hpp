@@ -45,6 +45,9 @@ class Lsm9ds1Model final : public RegisterChip {
   static constexpr std::array<double, 3> kTypicalSelfTestMg{550, -600, 700};
   // Fault injection: 0 = no response, 3 = far too strong; default 1. Through the scale factor.
   void set_self_test_gain(double gain) { st_gain_ = gain; }
+  // The die temperature over time (tempcos in the error model act on it; TEMP registers show it).
+  void set_thermal(const DieThermal& t) { thermal_ = t; }
+  double die_temperature_c() const { return thermal_.at(clock_.now()); }
   double self_test_gain() const { return st_gain_; }
   Eigen::Vector3d self_test_response_mps2() const;  // at the current gain
 
@@ -69,6 +72,7 @@ class Lsm9ds1Model final : public RegisterChip {
   ErrorModel errors_;
   uint8_t who_am_i_;
   double st_gain_ = 1;
+  DieThermal thermal_;
 
   SampleTimeline timeline_;
   mutable FilteredNoise noise_;  // a cache of the filter state: sample() stays a pure function of n

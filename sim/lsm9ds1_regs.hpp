@@ -23,6 +23,11 @@ constexpr uint8_t CTRL_REG10 = 0x24;
 constexpr uint8_t STATUS_REG = 0x27;
 constexpr uint8_t OUT_X_L_XL = 0x28;  // X L, X H, Y L, Y H, Z L, Z H
 constexpr uint8_t OUT_Z_H_XL = 0x2D;
+// Die temperature, little-endian, 16 LSB/°C, 0 at 25 °C (DocID025715 Table 5; 12-bit,
+// sign-extended into the 16 bits).
+constexpr uint8_t OUT_TEMP_L = 0x15;
+constexpr uint8_t OUT_TEMP_H = 0x16;
+constexpr double kTempLsbPerC = 16.0, kTempOffsetC = 25.0;
 constexpr uint8_t FIFO_CTRL = 0x2E;
 constexpr uint8_t FIFO_SRC = 0x2F;
 

@@ -110,8 +110,10 @@ Eigen::Vector3d Mpu9250Model::self_test_force_mps2() const {
 }
 
 std::array<int16_t, 3> Mpu9250Model::sample(uint64_t n) const {
-  const Eigen::Vector3d f = force_(timeline_.time_of(n));
-  return quantize(errors_.apply_faults(errors_.sense(f, timeline_.global_index(n), 0.0) + noise_.at(n) +
+  const hal::Nanos t = timeline_.time_of(n);
+  const Eigen::Vector3d f = force_(t);
+  return quantize(errors_.apply_faults(errors_.sense(f, timeline_.global_index(n), 0.0) +
+                                       errors_.thermal_mps2(f, thermal_.at(t)) + noise_.at(n) +
                                        offset_correction_mps2() + self_test_force_mps2()),
                   lsb_mps2_);
 }
@@ -169,7 +171,14 @@ void Mpu9250Model::fifo_push(const std::array<int16_t, 3>& raw) {
 
 void Mpu9250Model::fifo_clear() { fifo_head_ = fifo_size_ = 0; }
 
-void Mpu9250Model::begin_transaction() { catch_up(clock_.now()); }
+void Mpu9250Model::begin_transaction() {
+  const hal::Nanos now = clock_.now();
+  catch_up(now);
+  const double code = std::round((thermal_.at(now) - reg::kTempOffsetC) * reg::kTempLsbPerC);
+  const auto word = static_cast<uint16_t>(static_cast<int16_t>(std::clamp(code, -32768.0, 32767.0)));
+  regs_[reg::TEMP_OUT_H] = static_cast<uint8_t>(word >> 8);
+  regs_[reg::TEMP_OUT_L] = static_cast<uint8_t>(word & 0xFF);
+}
 
 uint8_t Mpu9250Model::read_byte(uint8_t r) {
   switch (r) {

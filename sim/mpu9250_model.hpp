@@ -48,6 +48,9 @@ class Mpu9250Model final : public RegisterChip {
   const std::array<uint8_t, 3>& self_test_codes() const { return st_codes_; }
   Eigen::Vector3d self_test_response_mps2() const;  // at the current gain, all three axes
   void set_self_test_gain(double gain) { st_gain_ = gain; }
+  // The die temperature over time (tempcos in the error model act on it; TEMP registers show it).
+  void set_thermal(const DieThermal& t) { thermal_ = t; }
+  double die_temperature_c() const { return thermal_.at(clock_.now()); }
   double self_test_gain() const { return st_gain_; }
 
  private:
@@ -73,6 +76,7 @@ class Mpu9250Model final : public RegisterChip {
   std::array<uint8_t, 3> st_codes_{};
   Eigen::Vector3d st_spread_ = Eigen::Vector3d::Ones();
   double st_gain_ = 1;
+  DieThermal thermal_;
   uint8_t who_am_i_;
 
   SampleTimeline timeline_;

@@ -24,6 +24,11 @@ constexpr uint8_t INT_ENABLE = 0x38;
 constexpr uint8_t INT_STATUS = 0x3A;
 constexpr uint8_t ACCEL_XOUT_H = 0x3B;  // X H, X L, Y H, Y L, Z H, Z L
 constexpr uint8_t ACCEL_ZOUT_L = 0x40;
+// Die temperature, big-endian int16: T = TEMP_OUT / 333.87 + 21 °C (RM-MPU-9250A-00 §4.23, with
+// RoomTemp_Offset 0; PS §3.4.2: 333.87 LSB/°C).
+constexpr uint8_t TEMP_OUT_H = 0x41;
+constexpr uint8_t TEMP_OUT_L = 0x42;
+constexpr double kTempLsbPerC = 333.87, kTempOffsetC = 21.0;
 constexpr uint8_t USER_CTRL = 0x6A;
 constexpr uint8_t PWR_MGMT_1 = 0x6B;
 constexpr uint8_t PWR_MGMT_2 = 0x6C;

@@ -43,6 +43,13 @@ config::SimDeviceConfig typical_device(const config::DeviceSpec& spec, uint64_t 
   }
   // Cross-axis terms within ±0.25 % each, so the non-orthogonality stays within ±0.5 %.
   for (unsigned c = 0; c < 6; ++c) d.cross_axis_pct[c] = 0.25 * uniform(seed, k, 9 + c);
+  // Tempcos within a third of the MPU-9250's datasheet figures (PS-MPU-9250A-01 rev 1.0 Table 2:
+  // zero-g ±1.5 mg/°C, sensitivity ±0.026 %/°C; the LSM9DS1's datasheet gives neither): a typical
+  // part, not a corner.
+  for (unsigned a = 0; a < 3; ++a) {
+    d.bias_tempco_mps2_per_c[a] = 0.5 * mg * uniform(seed, k, 15 + a);
+    d.scale_tempco_per_c[a] = 0.0001 * uniform(seed, k, 18 + a);
+  }
   return d;
 }
 
@@ -74,7 +81,8 @@ SimRig::SimRig(const config::RigConfig& rig, const config::Recipe& recipe)
       return specific_force(table_->angle_deg(t), fixture_flip_deg(t), g_);
     };
     const uint64_t seed = splitmix64(rig.sim.seed * 1000003ull + i);
-    b->attach(d.address, make_chip_model(d, clock_, std::move(force), seed));
+    b->attach(d.address, make_chip_model(d, clock_, std::move(force), seed,
+                                         DieThermal{rig.sim.ambient_c, rig.sim.die_warmup_c, rig.sim.die_warmup_tau_s}));
     // An intermittent contact NACKs on the bus, where a real adapter reports it (-EREMOTEIO/-ENXIO).
     if (d.faults.nack_rate > 0) b->set_nack_rate(d.address, d.faults.nack_rate, seed ^ 0x4AC4ull);
   }

@@ -88,6 +88,9 @@ TEST_P(UncertaintyCoverage, TwoUCoversTheTruth95Percent) {
   config::RigConfig rig = config::default_sim_rig();
   rig.sim.devices_from_recipe = false;
   for (unsigned i = 0; i < recipe.devices.size(); ++i) rig.sim.devices.push_back(sim::typical_device(recipe.devices[i], 1, i));
+  // The u are the measurement noise's. A warming die moves bias and scale by tempco·ΔT during the
+  // run, which no noise u covers (temperature_drift bounds it): the dies stay at 25 °C here.
+  rig.sim.die_warmup_c = 0;
 
   Table t;
   std::map<std::string, double> known;  // configured truths

@@ -72,9 +72,23 @@ TEST_F(DefaultScreening, FullCalibrationRecoversTheSimulatedScaleAndBias) {
     ASSERT_TRUE(d.calibration.has_value()) << d.spec.id;
     const auto& c = *d.calibration;
     ASSERT_TRUE(c.fit.fitted) << d.spec.id;
+    // The part warms through the run (sim die temperature; its tempcos move bias and scale): the
+    // fit measures them at the sweep's mean die temperature, read by the driver at every stop.
+    double t_sum = 0;
+    int t_n = 0;
+    for (const auto& seg : d.analysis.segments)
+      for (const auto& st : seg.stops) {
+        ASSERT_TRUE(st.temperature_c.has_value());
+        t_sum += *st.temperature_c;
+        ++t_n;
+      }
+    const double dt = t_sum / t_n - 25.0;
+    EXPECT_GT(dt, 0.5);  // it did warm (ambient 25 °C, 4 °C warm-up with τ 180 s over ≈ 300 s)
     for (int k = 0; k < 3; ++k) {
-      EXPECT_NEAR(c.fit.scale_factor[k], truth.scale_factor[k], 5e-4) << d.spec.id << " axis " << k;
-      EXPECT_NEAR(c.fit.bias_mps2[k], truth.bias_mps2[k], 0.01) << d.spec.id << " axis " << k;
+      const double s = truth.scale_factor[k] * (1 + truth.scale_tempco_per_c[k] * dt);
+      const double b = truth.bias_mps2[k] + truth.bias_tempco_mps2_per_c[k] * dt;
+      EXPECT_NEAR(c.fit.scale_factor[k], s, 5e-4) << d.spec.id << " axis " << k;
+      EXPECT_NEAR(c.fit.bias_mps2[k], b, 0.01) << d.spec.id << " axis " << k;
     }
     // What eq. 2 leaves (scale folded into offsets) the full model removes.
     for (int s = 0; s < 2; ++s)

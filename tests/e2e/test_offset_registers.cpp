@@ -28,6 +28,11 @@ config::RigConfig scaled_parts(const config::Recipe& recipe, uint64_t seed) {
     for (int k = 0; k < 3; ++k) {
       d.bias_mps2[k] = 0.6 * u(rng);  // ≈ ±60 mg
       d.scale_factor[k] = 1.0 + ((i + k + seed) % 2 ? 0.03 : -0.03);
+      // No tempco: this is the register step's arithmetic against scale errors. A part that warms
+      // moves its bias by tempco·ΔT between the sweep (whose mean temperature the fit's bias
+      // belongs to) and the verification; that is the temperature_drift check's business.
+      d.bias_tempco_mps2_per_c[k] = 0;
+      d.scale_tempco_per_c[k] = 0;
     }
     rig.sim.devices.push_back(d);
   }
