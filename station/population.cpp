@@ -7,25 +7,19 @@
 #include "config/rig_config_parser.hpp"
 #include "sensors/datasheet_spec.hpp"
 #include "sequencer/screening.hpp"
+#include "sim/error_model.hpp"
 #include "station/build_station.hpp"
 
 namespace tr::station {
 
 namespace {
 
-uint64_t splitmix(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
 constexpr double kMg = 9.80665e-3;  // m/s² per mg
 
 }  // namespace
 
 double population_uniform(uint64_t seed, uint64_t k) {
-  return static_cast<double>(splitmix(splitmix(seed) ^ (k * 0x100000001b3ULL)) >> 11) * (2.0 / 9007199254740992.0) -
+  return static_cast<double>(sim::splitmix64(sim::splitmix64(seed) ^ (k * 0x100000001b3ULL)) >> 11) * (2.0 / 9007199254740992.0) -
          1.0;
 }
 
