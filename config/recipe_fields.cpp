@@ -79,7 +79,7 @@ const Table& capture_table() {
                {.key = "still_window_s", .unit = "s", .range = Range::closed(0, 5),
                 .description = "Stillness gate: after settle_s, windows of this length are read from every DUT "
                                "until at least half of them read still (window mean steady within its noise, "
-                               "std consistent with the datasheet noise); 0 = no gate. Those samples are not "
+                               "std at most twice the DUT's std at rest at the previous stop); 0 = no gate. Those samples are not "
                                "captured."}),
           field(&CaptureSpec::still_timeout_s,
                {.key = "still_timeout_s", .unit = "s", .range = Range::above_upto(0, 600),
