@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
+#include <stdexcept>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -70,6 +72,27 @@ struct Run {
   tr::sequencer::RunRecord report;
   std::filesystem::path dir;
 };
+
+// A DUT's check by name (throws when it has none), the names of the failed ones, and every
+// check's message (with the DUT's error first) for a failure's diagnostics.
+inline const tr::sequencer::Check& check(const tr::sequencer::DeviceRecord& d, const std::string& name) {
+  for (const auto& c : d.checks)
+    if (c.name == name) return c;
+  throw std::runtime_error("no check " + name);
+}
+
+inline std::set<std::string> failed(const tr::sequencer::DeviceRecord& d) {
+  std::set<std::string> out;
+  for (const auto& c : d.checks)
+    if (!c.passed) out.insert(c.name);
+  return out;
+}
+
+inline std::string messages(const tr::sequencer::DeviceRecord& d) {
+  std::string out = d.error.empty() ? "" : d.error + "\n";
+  for (const auto& c : d.checks) out += c.message + "\n";
+  return out;
+}
 
 inline Run screen(const tr::config::Recipe& recipe, const tr::config::RigConfig& rig, const std::string& name,
                   tr::sequencer::RunOptions opt = {}) {

@@ -49,24 +49,9 @@ const sequencer::DeviceRecord& by_id(const sequencer::RunRecord& r, const std::s
   throw std::runtime_error("no device " + id);
 }
 
-const sequencer::Check& check(const sequencer::DeviceRecord& d, const std::string& name) {
-  for (const auto& c : d.checks)
-    if (c.name == name) return c;
-  throw std::runtime_error("no check " + name);
-}
-
-std::set<std::string> failed(const sequencer::DeviceRecord& d) {
-  std::set<std::string> out;
-  for (const auto& c : d.checks)
-    if (!c.passed) out.insert(c.name);
-  return out;
-}
-
-std::string messages(const sequencer::DeviceRecord& d) {
-  std::string out = d.error + "\n";
-  for (const auto& c : d.checks) out += c.message + "\n";
-  return out;
-}
+using e2e::check;
+using e2e::failed;
+using e2e::messages;
 
 // The healthy parts: PASS, every defect check clean, each axis following gravity at its sensitivity.
 void expect_healthy(const sequencer::DeviceRecord& d) {

@@ -36,24 +36,9 @@ config::RigConfig rig_with(const config::SimDeviceConfig& mpu, const config::Sim
   return rig;
 }
 
-const sequencer::Check& check(const sequencer::DeviceRecord& d, const std::string& name) {
-  for (const auto& c : d.checks)
-    if (c.name == name) return c;
-  throw std::runtime_error("no check " + name);
-}
-
-std::set<std::string> failed(const sequencer::DeviceRecord& d) {
-  std::set<std::string> out;
-  for (const auto& c : d.checks)
-    if (!c.passed) out.insert(c.name);
-  return out;
-}
-
-std::string messages(const sequencer::DeviceRecord& d) {
-  std::string out;
-  for (const auto& c : d.checks) out += c.message + "\n";
-  return out;
-}
+using e2e::check;
+using e2e::failed;
+using e2e::messages;
 
 }  // namespace
 
