@@ -182,20 +182,22 @@ int cmd_run(const Options& o) {
 
 int cmd_analyze(const Options& o) {
   config::Recipe recipe;
-  std::vector<sequencer::RecordedDevice> recorded;
+  sequencer::RecordedCapture recorded;
   try {
     recipe = config::load_recipe(o.recipe);
-    recorded = sequencer::read_capture(o.capture);
+    recorded = sequencer::read_capture(o.capture, recipe);
   } catch (const std::exception& e) {  // a config::ConfigError or a malformed capture
     std::cerr << e.what() << '\n';
     return kExitInvalidInput;
   }
+  if (recorded.cut_row_line)
+    spdlog::warn("{}:{}: the last row is cut (a crash or kill mid-write): ignored", o.capture, recorded.cut_row_line);
   std::string dir;
   if (const std::string why = make_output_dir(o, recipe.name + "-analysis", dir); !why.empty()) {
     std::cerr << why << '\n';
     return kExitInvalidInput;
   }
-  auto r = sequencer::analyse_recorded(recipe, recorded, o.capture);
+  auto r = sequencer::analyse_recorded(recipe, recorded.devices, o.capture);
   deliver(r, dir, o);
   print_analysis_verdicts(r);
   return sequencer::exit_code(r);

@@ -1,5 +1,7 @@
 #include "config/json_reader.hpp"
 
+#include "config/input_file.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -188,7 +190,8 @@ std::optional<uint8_t> read_byte(const json& j, const std::string& pointer, Issu
   return read_hex_or_int(j, pointer, issues, 0, 255, "a byte 0..255 written as \"0x71\" or 113");
 }
 
-ObjectReader::ObjectReader(const json& j, std::string pointer, Issues& issues, std::vector<std::string> known)
+ObjectReader::ObjectReader(const json& j, std::string pointer, Issues& issues, std::vector<std::string> known,
+                           const std::vector<std::string>& tolerated)
     : j_(j), pointer_(std::move(pointer)), issues_(issues), is_object_(j.is_object()) {
   if (!is_object_) {
     issues_.expected(pointer_, "an object", j);
@@ -197,6 +200,7 @@ ObjectReader::ObjectReader(const json& j, std::string pointer, Issues& issues, s
   for (const auto& [key, value] : j_.items()) {
     bool is_known = false;
     for (const auto& k : known) is_known = is_known || k == key;
+    for (const auto& k : tolerated) is_known = is_known || k == key;
     if (is_known) continue;
     std::string msg = "unknown key";
     if (auto near = closest_match(key, known)) msg += "; did you mean \"" + *near + "\"?";
@@ -274,25 +278,22 @@ std::string frames_pointer(const std::vector<PathFrame>& frames) {
 }
 }  // namespace
 
-nlohmann::json load_json_file(const std::string& path) {
-  Issues issues(path);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    issues.add("", "cannot open file (missing or unreadable)");
-    issues.throw_if_any();
-  }
-  std::stringstream buf;
-  buf << in.rdbuf();
-  const std::string text = buf.str();
-
+nlohmann::json parse_json_text(std::string_view text, const std::string& name) {
+  Issues issues(name);
   std::vector<PathFrame> frames;
   auto element_done = [&frames] {
     if (!frames.empty() && !frames.back().is_object) ++frames.back().index;
   };
+  struct TooDeep {};
   json::parser_callback_t cb = [&](int, json::parse_event_t event, json& parsed) {
     switch (event) {
-      case json::parse_event_t::object_start: frames.push_back({true, {}, {}, 0}); break;
-      case json::parse_event_t::array_start: frames.push_back({false, {}, {}, 0}); break;
+      case json::parse_event_t::object_start:
+      case json::parse_event_t::array_start:
+        // Refused while parsing: what nlohmann has built so far is only kMaxJsonDepth deep, so
+        // nothing after this (a copy, a recursive walk, a dump) can run out of stack.
+        if (frames.size() >= static_cast<std::size_t>(kMaxJsonDepth)) throw TooDeep{};
+        frames.push_back({event == json::parse_event_t::object_start, {}, {}, 0});
+        break;
       case json::parse_event_t::key: {
         auto& f = frames.back();
         f.key = parsed.get<std::string>();
@@ -310,7 +311,17 @@ nlohmann::json load_json_file(const std::string& path) {
   };
   json j;
   try {
-    j = json::parse(text, cb);
+    j = json::parse(text.begin(), text.end(), cb);
+  } catch (const TooDeep&) {
+    issues = Issues(name);  // the duplicate keys found on the way do not matter any more
+    issues.add(frames_pointer(frames), "nested more than " + std::to_string(kMaxJsonDepth) +
+                                           " levels deep (a recipe or rig config needs a handful)");
+  } catch (const json::out_of_range& e) {
+    // nlohmann throws 406 for a number beyond a double's range (1e400); the frames still point at
+    // the value being read.
+    std::string what = e.what();
+    if (auto pos = what.find("] "); pos != std::string::npos) what = what.substr(pos + 2);
+    issues.add(frames_pointer(frames), "a number out of a double's range (" + elide(what, 80) + ")");
   } catch (const json::parse_error& e) {
     // e.byte is 1-based; turn it into line:column for editors.
     std::size_t line = 1, col = 1;
@@ -321,10 +332,25 @@ nlohmann::json load_json_file(const std::string& path) {
     if (auto pos = what.find("] "); pos != std::string::npos) what = what.substr(pos + 2);
     if (auto pos = what.find(": "); pos != std::string::npos && what.rfind("parse error", 0) == 0)
       what = what.substr(pos + 2);
-    issues.add("", "not valid JSON at line " + std::to_string(line) + ", column " + std::to_string(col) + ": " + what);
+    issues.add("", "not valid JSON at line " + std::to_string(line) + ", column " + std::to_string(col) + ": " +
+                       elide(what, 160));
   }
   issues.throw_if_any();
   return j;
+}
+
+nlohmann::json load_json_file(const std::string& path) {
+  std::string text;
+  try {
+    text = read_input_file(path, kMaxJsonFileBytes);
+  } catch (const InputFileError& e) {
+    Issues issues(path);
+    std::string why = e.what();
+    if (why.rfind(path + ": ", 0) == 0) why = why.substr(path.size() + 2);
+    issues.add("", why);
+    issues.throw_if_any();
+  }
+  return parse_json_text(text, path);
 }
 
 }  // namespace tr::config

@@ -63,8 +63,11 @@ std::optional<uint8_t> read_byte(const nlohmann::json& j, const std::string& poi
 class ObjectReader {
  public:
   // Keeps a reference to `j`: it must outlive the reader (temporaries are refused).
-  ObjectReader(const nlohmann::json& j, std::string pointer, Issues& issues, std::vector<std::string> known);
-  ObjectReader(const nlohmann::json&& j, std::string pointer, Issues& issues, std::vector<std::string> known) = delete;
+  // Keys in `tolerated` are neither read nor reported (the caller reports them its own way).
+  ObjectReader(const nlohmann::json& j, std::string pointer, Issues& issues, std::vector<std::string> known,
+               const std::vector<std::string>& tolerated = {});
+  ObjectReader(const nlohmann::json&& j, std::string pointer, Issues& issues, std::vector<std::string> known,
+               const std::vector<std::string>& tolerated = {}) = delete;
 
   bool is_object() const noexcept { return is_object_; }
   const std::string& pointer() const noexcept { return pointer_; }
@@ -97,7 +100,11 @@ std::string quoted_list(const std::vector<std::string>& options);
 }  // namespace tr::config
 
 namespace tr::config {
-// Reads and parses a JSON file. Missing file, invalid JSON (with line and column) and duplicate
-// keys (with their pointer) are a ConfigError naming `path`.
+// Reads and parses a JSON file. A missing or unreadable file, one that is not a regular file or is
+// larger than kMaxJsonFileBytes, invalid JSON (with line and column), a number beyond a double's
+// range, nesting deeper than kMaxJsonDepth, and duplicate keys (with their pointer) are a
+// ConfigError naming `path`.
 nlohmann::json load_json_file(const std::string& path);
+// The same checks on text already in memory; `name` is what messages call it.
+nlohmann::json parse_json_text(std::string_view text, const std::string& name);
 }  // namespace tr::config

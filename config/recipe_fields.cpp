@@ -61,7 +61,7 @@ const Table& capture_table() {
           field(&CaptureSpec::samples, {.key = "samples", .type = Type::integer, .range = Range::closed(2, 100000),
                                        .required = true,
                                        .description = "Samples captured per stop (a std needs 2)."}),
-          field(&CaptureSpec::rate_hz, {.key = "rate_hz", .unit = "Hz", .range = Range::above_upto(0, 1000),
+          field(&CaptureSpec::rate_hz, {.key = "rate_hz", .unit = "Hz", .range = Range::closed(1, 1000),
                                        .required = true,
                                        .description = "Output data rate; the driver picks the chip's nearest "
                                                       "(LSM9DS1: 119 Hz for 100, recorded as odr_hz)."}),
@@ -70,7 +70,7 @@ const Table& capture_table() {
                                        .expected = "a full scale of 2, 4, 8 or 16",
                                        .description = "Full scale."}),
           field(&CaptureSpec::bandwidth_hz,
-               {.key = "bandwidth_hz", .unit = "Hz", .range = Range::above_upto(0, 2000),
+               {.key = "bandwidth_hz", .unit = "Hz", .range = Range::closed(1, 2000),
                 .default_text = "the chip's filter nearest to rate_hz/2",
                 .description = "Accelerometer low-pass bandwidth."}),
           field(&CaptureSpec::settle_s, {.key = "settle_s", .unit = "s", .range = Range::closed(0, 60),
@@ -82,7 +82,7 @@ const Table& capture_table() {
                                "std at most twice the DUT's std at rest at the previous stop); 0 = no gate. Those samples are not "
                                "captured."}),
           field(&CaptureSpec::still_timeout_s,
-               {.key = "still_timeout_s", .unit = "s", .range = Range::above_upto(0, 600),
+               {.key = "still_timeout_s", .unit = "s", .range = Range::closed(0.01, 600),
                 .description = "A fixture not still this long after settle_s is a rig fault (run ERROR)."}),
           field(&CaptureSpec::mode, {.key = "mode", .type = Type::choice,
                                     .description = "\"fifo\": the chip's FIFO drained in batches, so no sample is "
@@ -144,7 +144,7 @@ Table spec_override_table(const char* name, const char* part) {
                                 "within 1 ± tol/100."}),
           field(&SpecOverride::noise_density_ug_rthz,
                 {.key = "noise_density_ug_rthz", .type = Type::vec3, .unit = "µg/√Hz",
-                 .range = Range::above_upto(0, 100000), .default_text = "the datasheet's",
+                 .range = Range::closed(1, 100000), .default_text = "the datasheet's",
                  .description = "Typical noise density [x, y, z]; noise_density_x|y|z must be ≤ noise_k times "
                                 "it."}),
           field(&SpecOverride::cross_axis_tol_pct,

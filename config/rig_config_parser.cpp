@@ -20,6 +20,16 @@ double steps_per_deg(const StepperAxisConfig& axis) {
 // A STEP pulse needs its high time and at least as long low, so the top step rate is 1/(2·high).
 double max_step_rate_hz(const StepperAxisConfig& axis) { return 1e6 / (2 * axis.step_high_us); }
 
+namespace {
+// v rounded down to `digits` significant figures: a limit quoted in a message must not be above
+// the real one, and must not read "≤ 0" when it is small (0.0234 deg/s, not 0).
+double floor_significant(double v, int digits) {
+  if (!(v > 0) || !std::isfinite(v)) return v;
+  const double scale = std::pow(10.0, digits - 1 - static_cast<int>(std::floor(std::log10(v))));
+  return std::floor(v * scale) / scale;
+}
+}  // namespace
+
 std::string bus_device_path(const RigConfig& rig, const std::string& bus) {
   for (const auto& [name, path] : rig.buses)
     if (name == bus) return path;
@@ -78,7 +88,7 @@ StepperAxisConfig parse_axis(const json& j, const std::string& ptr, Issues& issu
     issues.add(r.child("max_speed_deg_s"),
                "expected a speed whose step rate fits step_high_us " + format_number(a.step_high_us) + " (≤ " +
                    format_number(std::floor(limit_hz)) + " steps/s, i.e. ≤ " +
-                   format_number(std::floor(limit_hz / steps_per_deg(a) * 10) / 10) + " deg/s), found " +
+                   format_number(floor_significant(limit_hz / steps_per_deg(a), 4)) + " deg/s), found " +
                    format_number(a.max_speed_deg_s) + " (" + format_number(std::round(max_rate_hz)) + " steps/s)");
   return a;
 }
@@ -172,14 +182,12 @@ RigConfig parse_rig_config(const json& j, const std::string& source) {
       (other ? other_kind : known).push_back(f.key);
     }
   // Keys of the other kind get a specific message instead of "unknown key".
-  json own = j;
-  for (const auto& k : other_kind) {
-    if (own.contains(k)) {
-      issues.add(pointer_append("", k), "only allowed when kind is \"" + t.at(k).only_kind + "\"");
-      own.erase(k);
-    }
-  }
-  ObjectReader top(own, "", issues, known);
+  // Keys of the other kind are reported here and passed to the reader as tolerated, so they are
+  // not also "unknown" (no copy of the document: it may be large).
+  if (j.is_object())
+    for (const auto& k : other_kind)
+      if (j.contains(k)) issues.add(pointer_append("", k), "only allowed when kind is \"" + t.at(k).only_kind + "\"");
+  ObjectReader top(j, "", issues, known, other_kind);
   const Need linux_need = is_linux ? Need::required : Need::optional;
   if (auto v = read_field(top, t.at("$schema"))) (void)v;
   if (auto v = read_field(top, t.at("station"), linux_need)) t.at("station").assign(&rig, *v);

@@ -8,7 +8,9 @@
 namespace tr::config {
 
 namespace {
-const Range kSpeedRange = Range::above_upto(0, 3600);
+// Bounded away from 0: a time is distance / speed in int64 ns, and 1e-300 deg/s would overflow it
+// (36000° at 0.01 deg/s is 3.6e15 ns, far inside).
+const Range kSpeedRange = Range::closed(0.01, 3600);
 const std::string kLineExpected =
     "a GPIO line {\"chip\": \"gpiochip0\", \"offset\": 17} or {\"chip\": ..., \"name\": ...}";
 
@@ -75,11 +77,11 @@ const Table& axis_table() {
           field(&A::microsteps, {.key = "microsteps", .type = Type::integer, .range = Range::closed(1, 256),
                                 .values = {1, 2, 4, 8, 16, 32, 64, 128, 256},
                                 .expected = "a power of two 1, 2, 4, … 256", .description = "Driver microstepping."}),
-          field(&A::gear_ratio, {.key = "gear_ratio", .range = Range::above_upto(0, 1000),
+          field(&A::gear_ratio, {.key = "gear_ratio", .range = Range::closed(0.01, 1000),
                                 .description = "Motor revolutions per axis revolution."}),
           field(&A::max_speed_deg_s, {.key = "max_speed_deg_s", .unit = "deg/s", .range = kSpeedRange,
                                      .description = "Top speed; its step rate must fit step_high_us."}),
-          field(&A::accel_deg_s2, {.key = "accel_deg_s2", .unit = "deg/s²", .range = Range::above_upto(0, 100000),
+          field(&A::accel_deg_s2, {.key = "accel_deg_s2", .unit = "deg/s²", .range = Range::closed(0.01, 100000),
                                   .description = "Acceleration."}),
           field(&A::step_high_us, {.key = "step_high_us", .unit = "µs", .range = Range::closed(1, 1000),
                                   .description = "STEP pulse high time (low is at least as long); ≥ 2 suits "
@@ -102,7 +104,7 @@ const Table& axis_table() {
                                      .description = "Homing final approach speed; ≤ home_fast_deg_s."}),
           field(&A::home_backoff_deg, {.key = "home_backoff_deg", .unit = "deg", .range = Range::closed(0, 90),
                                       .description = "Back-off after the first switch hit."}),
-          field(&A::home_timeout_s, {.key = "home_timeout_s", .unit = "s", .range = Range::above_upto(0, 600),
+          field(&A::home_timeout_s, {.key = "home_timeout_s", .unit = "s", .range = Range::closed(0.1, 600),
                                     .description = "Homing time limit (a timeout is a rig fault)."}),
           field(&A::max_travel_deg, {.key = "max_travel_deg", .unit = "deg", .range = Range::above_upto(0, 36000),
                                     .description = "Soft limit from home either direction (cables); every recipe "
@@ -156,7 +158,7 @@ const Table& sim_faults_table() {
           optional_object_field(&F::saturation, {.key = "saturation", .default_text = "none",
                                                  .description = "One axis clipping (fails saturation_x|y|z).",
                                                  .table = &saturation_fault_table()}),
-          field(&F::self_test_gain, {.key = "self_test_gain", .range = Range::at_least(0),
+          field(&F::self_test_gain, {.key = "self_test_gain", .range = Range::closed(0, 10),
                                     .description = "Factor on the chip's self-test response (1 = a typical part; the "
                                                    "MPU-9250 fails self_test_x|y|z at 0.3 or 3, the LSM9DS1's wider "
                                                    "window below ≈ 0.13 or, saturating ±2 g, at 3)."}),
@@ -211,7 +213,7 @@ const Table& sim_device_table() {
           field(&D::scale_factor, {.key = "scale_factor", .type = Type::vec3, .range = Range::closed(0.5, 1.5),
                                   .description = "Sensitivity factor [x, y, z]."}),
           field(&D::noise_ug_per_rthz, {.key = "noise_ug_per_rthz", .unit = "µg/√Hz",
-                                       .range = Range::above_upto(0, 100000), .default_text = "the datasheet's",
+                                       .range = Range::closed(0.1, 100000), .default_text = "the datasheet's",
                                        .description = "Noise density."}),
           field(&D::bias_tempco_mps2_per_c,
                {.key = "bias_tempco_mps2_per_c", .type = Type::vec3, .unit = "m/s² per °C", .range = Range::closed(-0.1, 0.1),
@@ -252,7 +254,7 @@ const Table& sim_world_table() {
                                            .description = "Angular width of the home flag."}),
           field(&W::ringing_deg, {.key = "ringing_deg", .unit = "deg", .range = Range::closed(0, 5),
                                  .description = "Table oscillation amplitude right after a move."}),
-          field(&W::ringing_tau_s, {.key = "ringing_tau_s", .unit = "s", .range = Range::above_upto(0, 10),
+          field(&W::ringing_tau_s, {.key = "ringing_tau_s", .unit = "s", .range = Range::closed(0.001, 10),
                                    .description = "Decay time constant of that oscillation."}),
           field(&W::missed_step_every, {.key = "missed_step_every", .type = Type::integer,
                                        .range = Range::closed(0, 1000000),
@@ -263,7 +265,7 @@ const Table& sim_world_table() {
           field(&W::die_warmup_c, {.key = "die_warmup_c", .unit = "°C", .range = Range::closed(0, 30),
                                   .description = "Self-heating: the die warms by this much above ambient, "
                                                  "exponentially."}),
-          field(&W::die_warmup_tau_s, {.key = "die_warmup_tau_s", .unit = "s", .range = Range::above_upto(0, 36000),
+          field(&W::die_warmup_tau_s, {.key = "die_warmup_tau_s", .unit = "s", .range = Range::closed(1, 36000),
                                       .description = "Time constant of that warm-up."}),
       },
       defaults_from<W>()};

@@ -34,8 +34,9 @@ Mpu9250::Plan Mpu9250::plan(const AccelSettings& s) {
   const reg::RangeSetting* range = &checked_range("mpu9250", s, reg::kRanges);
 
   // rate = 1 kHz / (1 + SMPLRT_DIV): the nearest divider (100 Hz -> 9).
-  const long div = std::lround(reg::kInternalRateHz / s.rate_hz) - 1;
-  p.smplrt_div = static_cast<uint8_t>(std::clamp(div, 0L, 255L));
+  // Clamped as a double first: a rate far below 1 kHz/256 must not overflow the conversion.
+  const double div = std::clamp(std::round(reg::kInternalRateHz / s.rate_hz) - 1, 0.0, 255.0);
+  p.smplrt_div = static_cast<uint8_t>(div);
   p.fs_sel = range->fs_sel;
   p.applied.range_g = range->range_g;
   p.applied.odr_hz = reg::kInternalRateHz / (1.0 + p.smplrt_div);

@@ -1,7 +1,8 @@
 #pragma once
 // capture.csv: every sample of every DUT, one row each. The header is a contract with line
 // software:  device,segment,angle_deg,t_s,ax_mps2,ay_mps2,az_mps2
-// Rows are flushed after every stop, so a fault or Ctrl-C loses no finished stop.
+// Rows are flushed after every stop, so a fault or Ctrl-C loses no finished stop. The reader is
+// capture_reader.hpp.
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -10,10 +11,9 @@
 
 #include "config/recipe.hpp"
 #include "hal/clock.hpp"
+#include "sequencer/capture_reader.hpp"  // the reader, for users of both
 
 namespace tr::sequencer {
-
-inline constexpr const char* kCaptureHeader = "device,segment,angle_deg,t_s,ax_mps2,ay_mps2,az_mps2";
 
 class CaptureWriter {
  public:
@@ -30,28 +30,5 @@ class CaptureWriter {
   std::FILE* f_ = nullptr;
   std::string path_;
 };
-
-// A recorded capture, grouped as the sequencer produced it.
-struct RecordedStop {
-  double angle_deg = 0;
-  std::vector<double> t_s;
-  std::vector<Eigen::Vector3d> a_mps2;
-};
-struct RecordedSegment {
-  config::SweepAxis axis = config::SweepAxis::Z;
-  std::vector<RecordedStop> stops;
-};
-struct RecordedDevice {
-  std::string id;
-  std::vector<RecordedSegment> segments;
-  double odr_hz() const;  // median sample interval of the stops, inverted
-};
-
-// "" when the recorded device has exactly the recipe's segments, stops and samples; else what
-// differs (an incomplete or edited capture must not be judged as if it were whole).
-std::string check_against_recipe(const RecordedDevice& d, const config::Recipe& r);
-
-// Parses a capture.csv. Throws std::runtime_error naming file and line for any malformed row.
-std::vector<RecordedDevice> read_capture(const std::string& path);
 
 }  // namespace tr::sequencer

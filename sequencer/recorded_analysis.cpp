@@ -35,7 +35,7 @@ std::vector<SegmentResult> stop_results(const RecordedDevice& rec) {
   for (const auto& rs : rec.segments) {
     SegmentResult seg;
     seg.axis = rs.axis;
-    for (const auto& st : rs.stops) seg.stops.push_back(summarise_stop(st.angle_deg, st.a_mps2));
+    for (const auto& st : rs.stops) seg.stops.push_back(st.summary);
     segs.push_back(std::move(seg));
   }
   return segs;

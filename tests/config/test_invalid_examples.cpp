@@ -25,7 +25,7 @@ struct Example {
 
 const std::vector<Example>& examples() {
   static const std::vector<Example> list{
-      {"recipe_rate_type.json", {{"/capture/rate_hz", "expected a number > 0 and ≤ 1000, found \"fast\""}}},
+      {"recipe_rate_type.json", {{"/capture/rate_hz", "expected a number ≥ 1 and ≤ 1000, found \"fast\""}}},
       {"recipe_unknown_key.json",
        {{"/capture/sampels", "unknown key; did you mean \"samples\"?"},
         {"/capture/samples", "required key missing; expected an integer ≥ 2 and ≤ 100000"}}},
@@ -69,7 +69,7 @@ const std::vector<Example>& examples() {
         {"/devices/0/bus", "expected a name of 1 to 64 letters, digits, '_', '-' or '.', found \"i2c 1\""},
         {"/gravity_mps2", "expected a number ≥ 9.7 and ≤ 9.9, found \"9.81\""},
         {"/segments/0/angles_deg/2", "expected a number ≥ -720 and ≤ 720, found null"},
-        {"/capture/rate_hz", "expected a number > 0 and ≤ 1000, found 0"},
+        {"/capture/rate_hz", "expected a number ≥ 1 and ≤ 1000, found 0"},
         {"/limits",
          "required key missing; expected an object with g_norm_std_max_mps2 and g_norm_corrected_std_max_mps2"}}},
       {"recipe_duplicate_key.json", {{"/capture/samples", "duplicate key (the JSON holds it twice)"}}, Schema::not_json},
@@ -140,7 +140,7 @@ TEST(InvalidExamples, WhatRendersFilePointerMessagePerLine) {
     load_recipe(path);
     FAIL() << "no error";
   } catch (const ConfigError& e) {
-    EXPECT_EQ(std::string(e.what()), path + ": /capture/rate_hz: expected a number > 0 and ≤ 1000, found \"fast\"");
+    EXPECT_EQ(std::string(e.what()), path + ": /capture/rate_hz: expected a number ≥ 1 and ≤ 1000, found \"fast\"");
     ASSERT_EQ(e.issues().size(), 1u);
     EXPECT_EQ(e.issues()[0].file, path);
   }

@@ -173,7 +173,7 @@ TEST(RecipeParser, CollectsAllErrorsOfAFile) {
                         {"/devices/0/model", "expected \"mpu9250\" or \"lsm9ds1\", found 9250"},
                         {"/devices/1/adress", "unknown key; did you mean \"address\"?"},
                         {"/segments/1/angles_deg/1", "expected a number ≥ -720 and ≤ 720, found 1000"},
-                        {"/capture/rate_hz", "expected a number > 0 and ≤ 1000, found -5"},
+                        {"/capture/rate_hz", "expected a number ≥ 1 and ≤ 1000, found -5"},
                         {"/limits/g_norm_std_max_mps2", "expected a number > 0 and ≤ 100, found \"0.5\""},
                     }));
 }
@@ -236,7 +236,7 @@ TEST(LoadRecipe, MissingFileNamesThePath) {
     load_recipe(path);
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_EQ(std::string(e.what()), path + ": cannot open file (missing or unreadable)");
+    EXPECT_EQ(std::string(e.what()), path + ": cannot open (No such file or directory)");
   }
 }
 

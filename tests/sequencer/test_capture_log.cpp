@@ -35,27 +35,37 @@ TEST(CaptureLog, WritesTheContractHeaderAndReadsBackStopsInOrder) {
   const auto text = slurp(p);
   EXPECT_EQ(text.substr(0, text.find('\n')), "device,segment,angle_deg,t_s,ax_mps2,ay_mps2,az_mps2");
   EXPECT_NE(text.find("dut1,Z,0,0.010000,9.800000,0.100000,0.200000\n"), std::string::npos);
-  const auto devs = read_capture(p.string());
+  config::Recipe r;
+  r.capture.samples = 2;
+  r.devices = {{"dut1", config::ChipModel::mpu9250, "i2c-1", 0x68}, {"dut2", config::ChipModel::mpu9250, "i2c-1", 0x69}};
+  r.segments = {{config::SweepAxis::Z, {0, 15}}, {config::SweepAxis::Y, {0}}};
+  const auto devs = read_capture(p.string(), r).devices;
   ASSERT_EQ(devs.size(), 2u);
   EXPECT_EQ(devs[0].id, "dut1");
   ASSERT_EQ(devs[0].segments.size(), 2u);
   EXPECT_EQ(devs[0].segments[0].stops.size(), 2u);
   EXPECT_DOUBLE_EQ(devs[0].segments[0].stops[1].angle_deg, 15);
-  EXPECT_DOUBLE_EQ(devs[0].segments[0].stops[0].a_mps2[1].x(), 9.7);
+  EXPECT_EQ(devs[0].segments[0].stops[0].samples, 2);
+  EXPECT_DOUBLE_EQ(devs[0].segments[0].stops[0].summary.mean_mps2.x(), 9.75);
   EXPECT_EQ(devs[0].segments[1].axis, config::SweepAxis::Y);
   EXPECT_NEAR(devs[0].odr_hz(), 100.0, 1e-6);
 }
 
 TEST(CaptureLog, MalformedFilesAreRejectedWithLineAndColumn) {
   const auto p = temp_file("bad.csv");
+  config::Recipe r;
+  r.capture.samples = 2;
+  r.devices = {{"dut1", config::ChipModel::mpu9250, "i2c-1", 0x68}};
+  r.segments = {{config::SweepAxis::Z, {0, 15}}};
   {
     std::ofstream f(p);
     f << "device,segment,angle_deg,t_s,ax_mps2,ay_mps2,az_mps2\n"
       << "dut1,Z,0,0.1,9.8,0,0\n"
-      << "dut1,Z,0,0.2,nine,0,0\n";
+      << "dut1,Z,0,0.2,nine,0,0\n"
+      << "dut1,Z,15,0.3,9.8,0,0\n";
   }
   try {
-    read_capture(p.string());
+    read_capture(p.string(), r);
     FAIL();
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(":3: column ax_mps2: expected a number, found \"nine\""), std::string::npos)
@@ -65,26 +75,26 @@ TEST(CaptureLog, MalformedFilesAreRejectedWithLineAndColumn) {
     std::ofstream f(p);
     f << "device,segment,angle,t,ax,ay,az\n";
   }
-  EXPECT_THROW(read_capture(p.string()), std::runtime_error);
+  EXPECT_THROW(read_capture(p.string(), r), std::runtime_error);
   {
     std::ofstream f(p);
-    f << "device,segment,angle_deg,t_s,ax_mps2,ay_mps2,az_mps2\ndut1,X,0,0,0,0,0\n";
+    f << "device,segment,angle_deg,t_s,ax_mps2,ay_mps2,az_mps2\ndut1,W,0,0,0,0,0\ndut1,Z,0,0,0,0,0\n";
   }
-  EXPECT_THROW(read_capture(p.string()), std::runtime_error);
-  EXPECT_THROW(read_capture("/nonexistent/capture.csv"), std::runtime_error);
+  EXPECT_THROW(read_capture(p.string(), r), std::runtime_error);
+  EXPECT_THROW(read_capture("/nonexistent/capture.csv", r), std::runtime_error);
 }
 
 TEST(CaptureLog, CheckAgainstRecipeNamesWhatDiffers) {
   config::Recipe r;
   r.capture.samples = 2;
   r.segments = {{config::SweepAxis::Z, {0, 90}}};
-  RecordedDevice d{"dut1", {{config::SweepAxis::Z, {{0, {0, 0}, {{}, {}}}, {90, {0, 0}, {{}, {}}}}}}};
+  RecordedDevice d{"dut1", {{config::SweepAxis::Z, {{0, 2, 0, 0.01, {}}, {90, 2, 1, 1.01, {}}}}}, ""};
   EXPECT_EQ(check_against_recipe(d, r), "");
   auto wrong_angle = d;
   wrong_angle.segments[0].stops[1].angle_deg = 91;
   EXPECT_NE(check_against_recipe(wrong_angle, r).find("stop 2: angle 91"), std::string::npos);
   auto short_stop = d;
-  short_stop.segments[0].stops[0].a_mps2.pop_back();
+  short_stop.segments[0].stops[0].samples = 1;
   EXPECT_EQ(check_against_recipe(short_stop, r),
             "device \"dut1\": segment Z stop 1: 1 samples in the capture, the recipe asks for 2");
   auto wrong_axis = d;
