@@ -8,7 +8,7 @@
 # qemu-user-static and the :ARCH -dev packages, after checking with apt-get -s that this removes
 # no installed package or changes a version. Runs labels unit and e2e under qemu-user (the tests
 # that start the tumblerig binary as a process get qemu as its launcher: no binfmt_misc needed),
-# except Throughput.* (a wall-clock budget for real hardware, ~10x over under emulation), Golden.*
+# except Golden.*
 # (amd64's recorded reports to the last digit: armhf's libm and floating-point contraction move the
 # fit's results by ~1e-12 and can change its iteration count; the capture itself is identical) and
 # label kernel (it needs the board's kernel).
@@ -71,4 +71,4 @@ echo "cross-test: $arch build: $(tr_elapsed "$t0") s; $(file -b "$build/app/tumb
 tr_hint "a unit test failed under $qemu: ctest's summary above names it"
 # Label mc (the 400-run uncertainty Monte Carlo, ≈ 80 s natively) stays out: it checks statistics,
 # not the target's arithmetic, which the rest covers, and under qemu it would take most of CI's time.
-ctest --test-dir "$build" -L 'unit|e2e' -LE mc -E '^(Throughput|Golden)\.' --output-on-failure --no-tests=error -j2 "$@"
+ctest --test-dir "$build" -L 'unit|e2e' -LE mc -E '^Golden\.' --output-on-failure --no-tests=error -j2 "$@"
