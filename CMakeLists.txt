@@ -24,6 +24,24 @@ endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# Sanitizer build (scripts/sanitize-test.sh): e.g. -DTUMBLERIG_SANITIZE=address,undefined. Every
+# report is fatal (no recover), so a test or the CI step cannot pass over one.
+set(TUMBLERIG_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for the whole tree (empty: none)")
+if(TUMBLERIG_SANITIZE)
+  add_compile_options(-fsanitize=${TUMBLERIG_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${TUMBLERIG_SANITIZE})
+endif()
+# libFuzzer build (scripts/fuzz.sh, clang only): the libraries instrumented for coverage, ASan and
+# UBSan; only the fuzz targets (tests/fuzz) and what they link are built.
+option(TUMBLERIG_FUZZ "Build the libFuzzer targets (clang++)" OFF)
+if(TUMBLERIG_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TUMBLERIG_FUZZ needs clang++ (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # One library per folder; each folder's CMakeLists.txt says what it is.
 function(tr_library name)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
@@ -45,7 +63,9 @@ add_subdirectory(station)
 add_subdirectory(app)
 add_subdirectory(tools)
 
-if(TUMBLERIG_BUILD_TESTS)
+if(TUMBLERIG_FUZZ)
+  add_subdirectory(tests/fuzz)
+elseif(TUMBLERIG_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()

@@ -136,7 +136,11 @@ class LineReader {
 
 RecordedCapture read_capture(const std::string& path, const config::Recipe& recipe) {
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(config::open_input_file(path, 0), &std::fclose);
-  LineReader lines(f.get());
+  return read_capture(f.get(), path, recipe);
+}
+
+RecordedCapture read_capture(std::FILE* file, const std::string& path, const config::Recipe& recipe) {
+  LineReader lines(file);
   std::string line;
   bool ended = false, too_long = false;
   if (!lines.next(line, ended, too_long))
@@ -229,7 +233,7 @@ RecordedCapture read_capture(const std::string& path, const config::Recipe& reci
     d.samples.push_back(row.a);
     ++out.rows;
   }
-  if (std::ferror(f.get())) throw std::runtime_error(path + ": read error");
+  if (std::ferror(file)) throw std::runtime_error(path + ": read error");
   if (!pending_error.empty()) out.cut_row_line = lineno;  // the bad row was the last: cut
 
   if (unknown_rows > 0) {

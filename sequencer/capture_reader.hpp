@@ -5,6 +5,7 @@
 // crash (its last row without a line end, or garbled) loses that row only; a DUT with fewer stops
 // than the recipe is then an ERROR of its own, and the whole DUTs are still judged.
 #include <cstdint>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,8 @@ inline constexpr std::size_t kMaxCaptureLineBytes = 4096;
 // a cut last one) or a line longer than kMaxCaptureLineBytes throw std::runtime_error naming file,
 // line and what was expected (one line, long content elided). The file must be a regular file.
 RecordedCapture read_capture(const std::string& path, const config::Recipe& recipe);
+// The same from an open stream; `path` is what messages call it (the fuzz target reads memory).
+RecordedCapture read_capture(std::FILE* file, const std::string& path, const config::Recipe& recipe);
 
 // "" when the recorded device has exactly the recipe's segments, stops and samples; else what
 // differs (an incomplete or edited capture must not be judged as if it were whole).

@@ -17,3 +17,10 @@ target_compile_definitions(tumblerig_population PRIVATE TUMBLERIG_SOURCE_DIR="${
 add_executable(tumblerig_screening_power screening_power.cpp)
 target_link_libraries(tumblerig_screening_power PRIVATE tr_station tr_config tr_sensors)
 target_compile_definitions(tumblerig_screening_power PRIVATE TUMBLERIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# analyze's peak RSS against the capture's size (README, "Hostile input"): flat.
+add_executable(tumblerig_analyze_memory analyze_memory.cpp)
+target_link_libraries(tumblerig_analyze_memory PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(tumblerig_analyze_memory PRIVATE TUMBLERIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                           TUMBLERIG_BINARY="$<TARGET_FILE:tumblerig>")
+add_dependencies(tumblerig_analyze_memory tumblerig)

@@ -1,0 +1,18 @@
+// Fuzz target: a recipe file's bytes through the reader the program uses (parse_json_text +
+// parse_recipe). Any exception other than ConfigError, and any sanitizer report, is a bug.
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+#include "config/json_reader.hpp"
+#include "config/recipe_parser.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  try {
+    const auto j = tr::config::parse_json_text(text, "fuzz.json");
+    (void)tr::config::parse_recipe(j, "fuzz.json");
+  } catch (const tr::config::ConfigError&) {
+  }
+  return 0;
+}
