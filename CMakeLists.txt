@@ -29,6 +29,11 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 set(TUMBLERIG_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for the whole tree (empty: none)")
 if(TUMBLERIG_SANITIZE)
   add_compile_options(-fsanitize=${TUMBLERIG_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # GCC 12 sees "may be used uninitialized" inside libstdc++'s <regex> once ASan instruments it (a
+  # false positive of its flow analysis, pages of it per file): off here, on in every other build.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
   add_link_options(-fsanitize=${TUMBLERIG_SANITIZE})
 endif()
 # libFuzzer build (scripts/fuzz.sh, clang only): the libraries instrumented for coverage, ASan and
