@@ -14,6 +14,10 @@ struct Options {
   int parts = 500;
   double false_reject = 0.001;
   uint64_t seed = 2026;
+  // design: target uncertainties (fractions of the tolerance) and the designed recipe's name
+  double design_u_fraction = 0.01, design_cross_u_fraction = 0.05, design_noise_u_fraction = 0.05;
+  double design_nack_escape = 1e-3;
+  std::string name;
 };
 
 int cmd_run(const Options& o);
@@ -23,5 +27,6 @@ int cmd_probe(const Options& o);
 int cmd_home(const Options& o);
 int cmd_jog(const Options& o);
 int cmd_limits(const Options& o);
+int cmd_design(const Options& o);
 
 }  // namespace tr::app

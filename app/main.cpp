@@ -3,6 +3,8 @@
 //   tumblerig validate RECIPE [--rig RIG.json]
 //   tumblerig analyze CAPTURE.csv --recipe RECIPE [--out DIR]
 //   tumblerig limits RECIPE [--parts N] [--false-reject A] [--seed S]
+//   tumblerig design RECIPE [--u-fraction F] [--cross-u-fraction F] [--noise-u-fraction F]
+//                           [--nack-escape P] [--out FILE] [--name NAME] [--parts N]
 //   tumblerig probe [--rig RIG] [--recipe RECIPE] | home --rig RIG | jog --rig RIG --axis NAME --deg D
 // Exit codes: sequencer/exit_codes.hpp.
 #include <CLI/CLI.hpp>
@@ -65,6 +67,24 @@ int main(int argc, char** argv) {
   limits->add_option("--false-reject", o.false_reject, "False-reject rate the limits are proposed at (default 0.001)");
   limits->add_option("--seed", o.seed, "Seed of the population (default 2026)");
 
+  auto* design = app.add_subcommand(
+      "design", "Choose the stops, samples and rate of least predicted rig time that meet target uncertainties");
+  design->add_option("recipe", o.recipe, "Recipe JSON (devices, spec, stillness gate; its schedule is the reference)")
+      ->required();
+  design->add_option("--rig", o.rig, "Sim rig config JSON (motion limits; default: the built-in simulated rig)");
+  design->add_option("--u-fraction", o.design_u_fraction,
+                     "u of bias_* and sensitivity_* at most this fraction of the half-tolerance (default 0.01)");
+  design->add_option("--cross-u-fraction", o.design_cross_u_fraction,
+                     "u of cross_axis_* at most this fraction of its tolerance (default 0.05)");
+  design->add_option("--noise-u-fraction", o.design_noise_u_fraction,
+                     "u of noise_density_* at most this fraction of the typical density (default 0.05)");
+  design->add_option("--nack-escape", o.design_nack_escape,
+                     "Largest probability that a chip NACKing 0.1 % of its transfers passes (default 0.001)");
+  design->add_option("--out", o.out, "Write the designed recipe here, with limits derived for it");
+  design->add_option("--name", o.name, "The designed recipe's name (default: the input's + _designed)");
+  design->add_option("--parts", o.parts, "In-spec parts per model for its limits (default 500; 0: keep the input's)");
+  design->add_option("--seed", o.seed, "Seed of the limits' population (default 2026)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -81,5 +101,6 @@ int main(int argc, char** argv) {
   if (*home) return tr::app::cmd_home(o);
   if (*jog) return tr::app::cmd_jog(o);
   if (*limits) return tr::app::cmd_limits(o);
+  if (*design) return tr::app::cmd_design(o);
   return tr::sequencer::kExitInvalidInput;
 }

@@ -70,12 +70,13 @@ void capture_fifo(hal::Clock& clock, std::vector<Slot>& slots, int samples, cons
       slots[i].done = true;
     }
   }
-  // Drain each FIFO when it is about half full: far from overflow, few transfers; a short capture
+  // Drain each FIFO every kFifoDrainSamples (at most half full: far from overflow); a short capture
   // (the stillness gate's windows) as soon as it can be complete.
-  for (auto& s : slots) {
+  auto drain_every = [](const Slot& s) {
     const auto cap = static_cast<int64_t>(s.dut->fifo_capacity_samples());
-    s.due = clock.now() + s.period * std::clamp<int64_t>(samples, 1, std::max<int64_t>(1, cap / 2));
-  }
+    return std::max<int64_t>(1, std::min<int64_t>(cap / 2, kFifoDrainSamples));
+  };
+  for (auto& s : slots) s.due = clock.now() + s.period * std::clamp<int64_t>(samples, 1, drain_every(s));
   while (Slot* next = next_due(clock, slots, abort)) {
     Slot& s = *next;
     const size_t i = static_cast<size_t>(&s - slots.data());
@@ -90,8 +91,7 @@ void capture_fifo(hal::Clock& clock, std::vector<Slot>& slots, int samples, cons
         if (clock.now() - std::max(s.last_sample, start[i]) > kMissedPeriodsLimit * s.period)
           throw sensors::DeviceError(s.dut->describe() + ": FIFO not filling");
         const int64_t missing = samples - static_cast<int64_t>(buf[i].size());
-        const auto cap = static_cast<int64_t>(s.dut->fifo_capacity_samples());
-        s.due = clock.now() + s.period * std::clamp<int64_t>(missing, 1, std::max<int64_t>(1, cap / 2));
+        s.due = clock.now() + s.period * std::clamp<int64_t>(missing, 1, drain_every(s));
       }
     } catch (const std::exception& e) {
       s.out->error = e.what();

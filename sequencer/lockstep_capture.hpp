@@ -34,6 +34,14 @@ class Aborted : public std::runtime_error {
 // signal never leaves the motor holding for the whole settle time; throws Aborted.
 void settle(hal::Clock& clock, double settle_s, const std::atomic<bool>* abort);
 
+// FIFO capture drains a chip's FIFO every this many samples, or at half its capacity if smaller
+// (LSM9DS1: 16 of 32). Far from overflow either way; and every drain is a few more transactions on
+// the bus, which is what shows an intermittent contact (a NACK ends the DUT as ERROR): at half of
+// the MPU-9250's 85 frames a drain every 42 samples gave a 1 kHz screening a third fewer transfers
+// per second than this, for the cost of two short register reads per drain (INT_STATUS and
+// FIFO_COUNT: ≈ 3 kbit/s more per DUT at 1 kHz, under 1 % of a 400 kHz bus).
+inline constexpr int kFifoDrainSamples = 16;
+
 // `abort` (may be null) is checked between samples; when set, throws Aborted.
 std::vector<DutCapture> capture_stop(hal::Clock& clock, const std::vector<sensors::Accelerometer*>& duts,
                                      int samples, CaptureMode mode, const std::atomic<bool>* abort);
