@@ -56,12 +56,12 @@ void print_design(const char* title, const station::Design& d) {
 
 int cmd_design(const Options& o) {
   config::Recipe base;
-  nlohmann::json base_json;
+  nlohmann::ordered_json base_json;
   config::RigConfig rig = config::default_sim_rig();
   try {
     base = config::load_recipe(o.recipe);
     std::ifstream in(o.recipe);
-    base_json = nlohmann::json::parse(in);
+    base_json = nlohmann::ordered_json::parse(in);
     if (!o.rig.empty()) rig = config::load_rig_config(o.rig);
   } catch (const config::ConfigError& e) {
     std::cerr << e.what() << '\n';
@@ -106,18 +106,19 @@ int cmd_design(const Options& o) {
     }
     if (!o.out.empty()) {
       const std::string name = o.name.empty() ? base.name + "_designed" : o.name;
-      std::optional<nlohmann::json> limits;
+      std::optional<nlohmann::ordered_json> limits;
       if (o.parts > 0) {
         // The |g| statistics' limits belong to the schedule: derived for the designed recipe by the
         // same method as `tumblerig limits`.
-        auto designed = config::parse_recipe(station::designed_recipe_json(base_json, d, name, std::nullopt), o.out);
+        auto designed = config::parse_recipe(
+            nlohmann::json::parse(station::designed_recipe_json(base_json, d, name, std::nullopt).dump()), o.out);
         const bool tty = ::isatty(2);
         const auto ld = station::derive_limits(designed, o.parts, o.false_reject, o.seed, scratch.string(),
                                                [&](size_t done, size_t n) {
                                                  if (!o.quiet && tty) std::fprintf(stderr, "\r  limits: screened %zu / %zu parts", done, n);
                                                });
         if (!o.quiet && tty) std::fprintf(stderr, "\n");
-        limits = base_json.contains("limits") ? base_json["limits"] : nlohmann::json::object();
+        limits = base_json.contains("limits") ? base_json["limits"] : nlohmann::ordered_json::object();
         for (const auto& L : ld.limits) {
           (*limits)[L.recipe_key.substr(L.recipe_key.rfind('/') + 1)] = L.proposed;
           fmt::print("derived {} limit: {:g} m/s² ({} in-spec parts per model + corners, seed {}, q{:g})\n", L.check,
@@ -125,9 +126,9 @@ int cmd_design(const Options& o) {
         }
       }
       const auto j = station::designed_recipe_json(base_json, d, name, limits);
-      (void)config::parse_recipe(j, o.out);  // what is written must load
+      (void)config::parse_recipe(nlohmann::json::parse(j.dump()), o.out);  // what is written must load
       std::ofstream out(o.out);
-      out << j.dump(2) << '\n';
+      out << station::recipe_text(j);
       if (!out) throw std::runtime_error("cannot write " + o.out);
       fmt::print("wrote {}\n", o.out);
     }

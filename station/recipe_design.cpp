@@ -46,9 +46,10 @@ Eigen::Vector3d nominal_gravity(config::SweepAxis seg, double angle_deg, double 
                                           : Eigen::Vector3d(std::cos(t), 0, std::sin(t)));
 }
 
-// Samples the stillness gate reads per window (sequencer/stillness.cpp: at least 5).
-int gate_window_samples(const config::CaptureSpec& c, double odr_hz) {
-  return std::max(5, static_cast<int>(std::lround(c.still_window_s * odr_hz)));
+// Samples the stillness gate reads per window from every DUT (sequencer/stillness.cpp: the window
+// at the recipe's rate, at least 5).
+int gate_window_samples(const config::CaptureSpec& c) {
+  return std::max(5, static_cast<int>(std::lround(c.still_window_s * c.rate_hz)));
 }
 
 // I2C transfers per sample read from the FIFO, a drain every kFifoDrainSamples: MPU-9250
@@ -115,7 +116,7 @@ TimePrediction predict_time(const config::Recipe& r, const config::RigConfig& ri
       t.gate_s += r.capture.settle_s;
       // Two windows when the fixture is still at the first comparison (the lockstep read ends when
       // the slowest DUT has its samples).
-      if (gate) t.gate_s += 2.0 * gate_window_samples(r.capture, slowest_odr) / slowest_odr;
+      if (gate) t.gate_s += 2.0 * gate_window_samples(r.capture) / slowest_odr;
       t.capture_s += r.capture.samples / slowest_odr;
     }
   }
@@ -201,7 +202,7 @@ Design predict(const config::Recipe& r, const config::RigConfig& rig, double fix
     mp.sigma_mps2 = es.noise_density_ug_rthz[0] * kUg * std::sqrt(sequencer::kFirstOrderEnbwFactor * as.bandwidth_hz);
     const double rho = std::exp(-2 * std::numbers::pi * as.bandwidth_hz / as.odr_hz);
     mp.n_eff_per_stop = sequencer::ar1_n_eff(r.capture.samples, rho);
-    const int gate_n = r.capture.still_window_s > 0 ? 2 * gate_window_samples(r.capture, as.odr_hz) : 0;
+    const int gate_n = r.capture.still_window_s > 0 ? 2 * gate_window_samples(r.capture) : 0;
     mp.transfers = stops * (r.capture.samples + gate_n) * transfers_per_sample(model);
     mp.nack_escape = std::pow(1 - targets.nack_rate, mp.transfers);
     if (mp.nack_escape > targets.nack_escape) d.meets_targets = false;
@@ -287,6 +288,8 @@ const std::vector<std::pair<double, std::optional<double>>>& candidate_rates() {
   return r;
 }
 
+constexpr int kMaxSamples = 20000;  // per stop: 20 s at 1 kHz
+
 }  // namespace
 
 Design design(const config::Recipe& base, const config::RigConfig& rig, double fixed_s, const DesignTargets& targets) {
@@ -295,32 +298,32 @@ Design design(const config::Recipe& base, const config::RigConfig& rig, double f
   int considered = 0;
   for (const auto& angles : candidate_stop_sets()) {
     for (const auto& [rate, bw] : candidate_rates()) {
-      // u falls as 1/√samples: start from a reference capture, scale to the target, then step up
-      // until the prediction meets it (n_eff is not exactly proportional to n).
-      ScheduleChoice c{angles, 100, rate, bw};
-      Design ref = predict(with_choice(base, c), rig, fixed_s, targets);
-      double w = 0;
-      for (const auto& ch : ref.checks) w = std::max(w, ch.fraction / ch.target);
-      if (!std::isfinite(w)) continue;  // the schedule does not determine a check
-      int n = std::max(20, static_cast<int>(std::ceil(100 * w * w / 10.0)) * 10);
-      for (int iter = 0; iter < 40; ++iter) {
+      // Every u falls and the transfers grow with the samples per stop: the least that meets the
+      // targets by bisection, in steps of 10 samples.
+      ScheduleChoice c{angles, 0, rate, bw};
+      auto at = [&](int n) {
         c.samples = n;
-        Design d = predict(with_choice(base, c), rig, fixed_s, targets);
         ++considered;
-        if (d.meets_targets) {
-          if (d.time.total_s < best_t) {
-            best_t = d.time.total_s;
-            best = d;
-          }
-          break;
-        }
-        const double wf = worst_fraction(d, targets);
+        return predict(with_choice(base, c), rig, fixed_s, targets);
+      };
+      Design top = at(kMaxSamples);
+      if (!top.meets_targets) {
+        const double wf = worst_fraction(top, targets);
         if (wf < fallback_w) {
           fallback_w = wf;
-          fallback = d;
+          fallback = top;
         }
-        n = static_cast<int>(std::ceil(n * 1.1 / 10.0)) * 10;
-        if (n > 20000) break;
+        continue;
+      }
+      int lo = 0, hi = kMaxSamples / 10;  // in tens; hi meets the targets
+      while (hi - lo > 1) {
+        const int mid = (lo + hi) / 2;
+        (at(10 * mid).meets_targets ? hi : lo) = mid;
+      }
+      Design d = at(10 * hi);
+      if (d.time.total_s < best_t) {
+        best_t = d.time.total_s;
+        best = d;
       }
     }
   }
@@ -329,21 +332,47 @@ Design design(const config::Recipe& base, const config::RigConfig& rig, double f
   return out;
 }
 
-nlohmann::json designed_recipe_json(const nlohmann::json& base_json, const Design& d, const std::string& name,
-                                    const std::optional<nlohmann::json>& limits) {
-  nlohmann::json j = base_json;
+nlohmann::ordered_json designed_recipe_json(const nlohmann::ordered_json& base_json, const Design& d,
+                                            const std::string& name, const std::optional<nlohmann::ordered_json>& limits) {
+  // Whole numbers as integers, as a person writes a recipe.
+  auto num = [](double v) { return v == std::round(v) ? nlohmann::ordered_json(std::llround(v)) : nlohmann::ordered_json(v); };
+  nlohmann::ordered_json angles = nlohmann::ordered_json::array();
+  for (double a : d.choice.angles_deg) angles.push_back(num(a));
+  nlohmann::ordered_json j = base_json;
   j["name"] = name;
-  j["segments"] = nlohmann::json::array({{{"axis", "Z"}, {"angles_deg", d.choice.angles_deg}},
-                                         {{"axis", "Y"}, {"angles_deg", d.choice.angles_deg}}});
-  nlohmann::json cap = j.contains("capture") ? j["capture"] : nlohmann::json::object();
+  j["segments"] = nlohmann::ordered_json::array({{{"axis", "Z"}, {"angles_deg", angles}},
+                                                 {{"axis", "Y"}, {"angles_deg", angles}}});
+  nlohmann::ordered_json cap = j.contains("capture") ? j["capture"] : nlohmann::ordered_json::object();
   cap["samples"] = d.choice.samples;
-  cap["rate_hz"] = d.choice.rate_hz;
-  if (d.choice.bandwidth_hz) cap["bandwidth_hz"] = *d.choice.bandwidth_hz;
+  cap["rate_hz"] = num(d.choice.rate_hz);
+  if (d.choice.bandwidth_hz) cap["bandwidth_hz"] = num(*d.choice.bandwidth_hz);
   else cap.erase("bandwidth_hz");
   j["capture"] = cap;
   j.erase("offset_stops");
   if (limits) j["limits"] = *limits;
   return j;
+}
+
+}  // namespace tr::station
+
+namespace tr::station {
+
+std::string recipe_text(const nlohmann::ordered_json& j) {
+  // One key per line, and one line per device and per segment (the fixtures' layout).
+  std::string out = "{\n";
+  size_t i = 0;
+  for (auto it = j.begin(); it != j.end(); ++it, ++i) {
+    out += "  \"" + it.key() + "\": ";
+    if (it->is_array() && !it->empty() && it->front().is_object()) {
+      out += "[\n";
+      for (size_t k = 0; k < it->size(); ++k) out += "    " + (*it)[k].dump() + (k + 1 < it->size() ? ",\n" : "\n");
+      out += "  ]";
+    } else {
+      out += it->dump();
+    }
+    out += i + 1 < j.size() ? ",\n" : "\n";
+  }
+  return out + "}\n";
 }
 
 }  // namespace tr::station

@@ -101,9 +101,11 @@ Design predict(const config::Recipe& recipe, const config::RigConfig& rig, doubl
 // one with the smallest worst u fraction.
 Design design(const config::Recipe& base, const config::RigConfig& rig, double fixed_s, const DesignTargets& targets);
 
-// `base_json` (the input recipe's JSON) with the design's name, segments and capture, and `limits`
-// replaced when given.
-nlohmann::json designed_recipe_json(const nlohmann::json& base_json, const Design& d, const std::string& name,
-                                    const std::optional<nlohmann::json>& limits);
+// `base_json` (the input recipe's JSON, its key order kept) with the design's name, segments and
+// capture, and `limits` replaced when given.
+nlohmann::ordered_json designed_recipe_json(const nlohmann::ordered_json& base_json, const Design& d,
+                                            const std::string& name, const std::optional<nlohmann::ordered_json>& limits);
+// A recipe's text in the fixtures' layout: a key per line, a device or segment per line.
+std::string recipe_text(const nlohmann::ordered_json& j);
 
 }  // namespace tr::station
