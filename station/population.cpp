@@ -81,6 +81,7 @@ PopulationResult screen_population(const config::Recipe& recipe, const std::vect
     auto st = build_station(rig, r);
     auto rec = sequencer::run_screening(r, st, opt);
     ++result.runs;
+    result.rig_s.push_back(rec.rig_s);
     result.rig_errors += rec.rig_check && !rec.rig_check->passed;
     for (size_t k = 0; k < in_run.size() && k < rec.devices.size(); ++k)
       result.parts.push_back(ScreenedPart{parts[in_run[k]], std::move(rec.devices[k])});

@@ -42,6 +42,7 @@ struct PopulationResult {
   std::vector<ScreenedPart> parts;
   int runs = 0;
   int rig_errors = 0;  // runs whose rig check (the fixture's table-angle measurement) failed
+  std::vector<double> rig_s;  // each run's rig time, in run order
 };
 
 // Screens `parts` on the simulated rig with `recipe`: each run fills the recipe's sockets with the
