@@ -27,3 +27,12 @@ set_tests_properties(mc_uncertainty_coverage PROPERTIES LABELS "e2e;mc" TIMEOUT 
 add_test(NAME screening_power_bar COMMAND tumblerig_screening_power
                                    --per-kind 16 --seed 11)
 set_tests_properties(screening_power_bar PROPERTIES LABELS e2e TIMEOUT 600)
+
+# The fast recipe (fixtures/recipes/eol_fast.json, from `tumblerig design`) beside the paper's on the
+# same small population: the screening-power bar on both, and the fast one's rig time per run at most
+# 0.2 × the paper's, measured the same way. The README's figures come from the full benchmark.
+add_test(NAME screening_power_fast COMMAND tumblerig_screening_power
+                                    ${PROJECT_SOURCE_DIR}/fixtures/recipes/eol_8dut.json
+                                    ${PROJECT_SOURCE_DIR}/fixtures/recipes/eol_fast.json
+                                    --per-kind 16 --seed 11 --max-ratio 0.2)
+set_tests_properties(screening_power_fast PROPERTIES LABELS e2e TIMEOUT 600)
