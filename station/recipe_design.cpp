@@ -5,7 +5,6 @@
 #include <limits>
 #include <numbers>
 
-#include "config/recipe_parser.hpp"
 #include "rig/motion_planner.hpp"
 #include "sensors/datasheet_spec.hpp"
 #include "sensors/lsm9ds1.hpp"
@@ -21,7 +20,6 @@ namespace tr::station {
 namespace {
 
 constexpr double kUg = 9.80665e-6;  // m/s² per µg
-constexpr double kMg = 9.80665e-3;  // m/s² per mg
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 sensors::AppliedSettings applied_settings(config::ChipModel model, const config::CaptureSpec& c) {
@@ -150,7 +148,6 @@ std::vector<sequencer::Check> synthetic_checks(const config::Recipe& r, config::
   d.bandwidth_hz = as.bandwidth_hz;
   d.range_g = as.range_g;
   d.mps2_per_lsb = as.mps2_per_lsb;
-  d.error.clear();
   sequencer::analyse_whole_device(d, std::move(segs), r);
   if (!d.error.empty()) return {};
   sequencer::judge_device(d, r);
