@@ -6,6 +6,7 @@
 #include <map>
 
 #include "e2e_support.hpp"
+#include "sim/sim_rig.hpp"
 #include "station/recipe_design.hpp"
 
 using namespace tr;
@@ -128,4 +129,31 @@ TEST(RecipeDesign, RefusesSchedulesThatCannotScreen) {
   r.segments = {{config::SweepAxis::Z, {0, 60, 120, 180, 240, 300}}, {config::SweepAxis::Y, {0, 60, 120, 180, 240, 300}}};
   r.capture.samples = 5000;
   EXPECT_FALSE(station::predict(r, config::default_sim_rig(), 0, fast_targets()).meets_targets);
+}
+
+TEST(RecipeDesign, PredictsTheBusTransfersTheNackScreenCountsOn) {
+  // The transfers each DUT sees decide whether an intermittent NACK shows in a run; the prediction
+  // counts the stops' and the stillness gate's FIFO reads only, so a real run's bus (probe, reset,
+  // self-test, configuration, starting and stopping the FIFO at every capture, temperature reads)
+  // carries somewhat more, never fewer: the prediction is a lower bound, on the safe side.
+  const auto rig = config::default_sim_rig();
+  for (const auto& recipe : {paper(), fast()}) {
+    const auto pred = station::predict(recipe, rig, 0, fast_targets());
+    std::map<std::string, double> per_model;
+    for (const auto& m : pred.models) per_model[m.model] = m.transfers;
+    sequencer::RunOptions opt;
+    opt.out_dir = e2e::fresh_dir("design-bus-" + recipe.name).string();
+    opt.progress = false;
+    auto st = station::build_station(rig, recipe);
+    const auto rec = sequencer::run_screening(recipe, st, opt);
+    ASSERT_EQ(rec.outcome, sequencer::Outcome::pass) << rec.error;
+    for (const std::string bus : {"i2c-1", "i2c-2"}) {
+      double want = 0;
+      for (const auto& d : recipe.devices)
+        if (d.bus == bus) want += per_model.at(config::to_string(d.model));
+      const double got = double(station::sim_world(st).bus(bus).transfers());
+      EXPECT_GE(got, want) << recipe.name << " " << bus;
+      EXPECT_LE(got, 1.25 * want) << recipe.name << " " << bus;
+    }
+  }
 }
