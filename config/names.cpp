@@ -26,6 +26,7 @@ int parameter_count(CalibrationModel m) {
     case CalibrationModel::bias_scale: return 6;
     case CalibrationModel::bias_scale_cross: return 8;
     case CalibrationModel::bias_scale_cross_yz: return 9;
+    case CalibrationModel::automatic: return 0;
   }
   return 0;
 }

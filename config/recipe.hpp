@@ -1,7 +1,9 @@
 #pragma once
 // A test recipe: what to screen and how. Plain data; parse_recipe() (recipe_parser.hpp) builds it
 // from JSON after validating every value, so nothing downstream re-checks input.
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -33,10 +35,37 @@ struct DeviceSpec {
 };
 
 // Which DUT axis lies along the turntable's (horizontal) rotation axis during a sweep.
-enum class SweepAxis { Z, Y };
-inline constexpr Spelling<SweepAxis> kSweepAxisSpellings[] = {{SweepAxis::Z, "Z"}, {SweepAxis::Y, "Y"}};
+enum class SweepAxis { Z, Y, X };
+inline constexpr Spelling<SweepAxis> kSweepAxisSpellings[] = {
+    {SweepAxis::Z, "Z"}, {SweepAxis::Y, "Y"}, {SweepAxis::X, "X"}};
 constexpr std::span<const Spelling<SweepAxis>> spellings(SweepAxis) { return kSweepAxisSpellings; }
-char to_char(SweepAxis a);  // 'Z' | 'Y'
+char to_char(SweepAxis a);  // 'Z' | 'Y' | 'X'
+
+// The default mount (README, sim/sweep_geometry.hpp): at table angle θ gravity points along
+// cos θ·e_first + sin θ·e_second in the sensor frame, and the swept-about axis never sees it:
+//   Z sweep (x, y; about z), Y sweep (x, z; about y), X sweep (y, z; about x).
+// The one place the sweep planes are written down; the sim, the checks, the rig check and the
+// offset-register verification all take them from here.
+struct SweepPlane {
+  int first, second, about;  // sensor axis indices 0..2 (x, y, z)
+};
+constexpr SweepPlane sweep_plane(SweepAxis a) {
+  switch (a) {
+    case SweepAxis::Z: return {0, 1, 2};
+    case SweepAxis::Y: return {0, 2, 1};
+    case SweepAxis::X: return {1, 2, 0};
+  }
+  return {0, 1, 2};
+}
+
+// A stop at least this far from every multiple of 90° puts gravity between two axes of its sweep
+// plane (|sin 2θ| ≥ sin 20°), which is what makes that plane's cross term observable (the recipe's
+// check of the calibration model and the fit's list of unobservable terms both ask this).
+inline constexpr double kCrossMinOffAxisDeg = 10.0;
+inline bool off_axis(double angle_deg) {
+  const double r = std::fmod(std::abs(angle_deg), 90.0);
+  return std::min(r, 90.0 - r) >= kCrossMinOffAxisDeg - 1e-9;
+}
 
 struct Segment {
   SweepAxis axis = SweepAxis::Z;
@@ -85,17 +114,25 @@ constexpr std::span<const Spelling<ParameterMethod>> spellings(ParameterMethod) 
 //   bias_scale           6 parameters: bias b and scale s per axis, m = diag(s)·f + b;
 //   bias_scale_cross     8: also the non-orthogonality (cosine) of the x–y and x–z sensing axes;
 //   bias_scale_cross_yz  9: also y–z, which a Z and a Y sweep cannot observe (f_y·f_z = 0 at every
-//                        stop), so load_recipe refuses it for every schedule a recipe can hold.
-enum class CalibrationModel { bias_scale, bias_scale_cross, bias_scale_cross_yz };
+//                        stop): it needs an X sweep (gravity in the y–z plane), and load_recipe
+//                        refuses it without one;
+//   automatic            ("auto") not a model but the request to let the data choose among the
+//                        models the schedule observes (sequencer/calibration.hpp: F-test between
+//                        the nested fits). A fitted Calibration always holds one of the three.
+enum class CalibrationModel { bias_scale, bias_scale_cross, bias_scale_cross_yz, automatic };
 inline constexpr Spelling<CalibrationModel> kCalibrationModelSpellings[] = {
     {CalibrationModel::bias_scale, "bias+scale"},
     {CalibrationModel::bias_scale_cross, "bias+scale+cross"},
-    {CalibrationModel::bias_scale_cross_yz, "bias+scale+cross+yz"}};
+    {CalibrationModel::bias_scale_cross_yz, "bias+scale+cross+yz"},
+    {CalibrationModel::automatic, "auto"}};
 constexpr std::span<const Spelling<CalibrationModel>> spellings(CalibrationModel) { return kCalibrationModelSpellings; }
 std::string to_string(CalibrationModel m);  // "bias+scale" | ...
-// Number of fitted parameters of a model (6, 8, 9).
+// Number of fitted parameters of a model (6, 8, 9; 0 for automatic).
 int parameter_count(CalibrationModel m);
-inline bool has_cross_terms(CalibrationModel m) { return m != CalibrationModel::bias_scale; }
+inline bool has_cross_terms(CalibrationModel m) {
+  return m == CalibrationModel::bias_scale_cross || m == CalibrationModel::bias_scale_cross_yz;
+}
+inline bool has_yz_term(CalibrationModel m) { return m == CalibrationModel::bias_scale_cross_yz; }
 
 struct CalibrationConfig {
   CalibrationModel model = CalibrationModel::bias_scale_cross;
@@ -107,7 +144,7 @@ struct SpecOverride {
   std::optional<std::array<double, 3>> bias_tol_mg;            // ± zero-g offset
   std::optional<std::array<double, 3>> sensitivity_tol_pct;    // ± scale factor
   std::optional<std::array<double, 3>> noise_density_ug_rthz;  // typical noise density
-  std::optional<double> cross_axis_tol_pct;                    // ± non-orthogonality of x–y and x–z [%]
+  std::optional<double> cross_axis_tol_pct;                    // ± non-orthogonality of x–y, x–z (and y–z) [%]
 };
 
 struct SpecConfig {

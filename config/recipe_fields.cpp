@@ -43,7 +43,10 @@ const Table& segment_table() {
       {
           field(&Segment::axis, {.key = "axis", .type = Type::choice, .required = true,
                                 .description = "The DUT axis along the turntable's horizontal rotation axis during "
-                                               "this sweep; each axis appears in one segment only."}),
+                                               "this sweep (\"Z\": gravity in the x–y plane, \"Y\": x–z, \"X\": "
+                                               "y–z; the operator remounts the fixture between segments, and only Z "
+                                               "and Y can be reached by a flip axis); each axis appears in one "
+                                               "segment only."}),
           {.key = "angles_deg", .type = Type::array, .unit = "deg", .range = kAngleRange,
            .expected = "an array of at least 2 angles", .required = true,
            .description = "Table angles of the stops, in schedule order; at least 2 (a std needs 2 stops), no "
@@ -150,7 +153,7 @@ Table spec_override_table(const char* name, const char* part) {
           field(&SpecOverride::cross_axis_tol_pct,
                 {.key = "cross_axis_tol_pct", .unit = "%", .range = Range::above_upto(0, 20),
                  .default_text = "the datasheet's",
-                 .description = "Cross-axis tolerance ±: cross_axis_xy and cross_axis_xz (the fitted "
+                 .description = "Cross-axis tolerance ±: cross_axis_xy, cross_axis_xz and cross_axis_yz (the fitted "
                                 "non-orthogonality of the sensing axes) must lie within it."}),
       },
       defaults_from<SpecOverride>()};
@@ -171,7 +174,7 @@ const Table& spec_lsm9ds1_table() {
 const Table& calibration_table() {
   static const Table t{
       "calibration",
-      "The calibration model fitted to all stops of both sweeps (Levenberg–Marquardt on |g| = gravity_mps2). "
+      "The calibration model fitted to all stops of all sweeps (Levenberg–Marquardt on |g| = gravity_mps2). "
       "|g| does not depend on where the axes point, only on the lengths of the sensing directions and the angles "
       "between them, so the cross terms it sees are the axes' non-orthogonality (cosine ≈ C_ij + C_ji).",
       {
@@ -181,8 +184,11 @@ const Table& calibration_table() {
                  .description = "\"bias+scale\": 6 parameters, m = diag(s)·f + b; \"bias+scale+cross\": 8, also "
                                 "the x–y and x–z non-orthogonality (checks cross_axis_xy, cross_axis_xz; needs a stop "
                                 "at least 10° off every multiple of 90° in both the Z and the Y sweep); "
-                                "\"bias+scale+cross+yz\": 9, refused: in a Z and a Y sweep f_y·f_z = 0 at every stop, "
-                                "so |g| is the same whatever the y–z term is."}),
+                                "\"bias+scale+cross+yz\": 9, also y–z (check cross_axis_yz), which needs an X sweep "
+                                "with such a stop too (in a Z and a Y sweep f_y·f_z = 0 at every stop, so |g| is the "
+                                "same whatever the y–z term is: refused without one); \"auto\": the data choose among "
+                                "the models the schedule observes, the simplest one that the F-test of the next larger "
+                                "one (p < 0.01) does not beat, reported in calibration.model_choice."}),
       },
       defaults_from<CalibrationConfig>()};
   return t;
@@ -192,7 +198,7 @@ const Table& spec_table() {
   static const Table t{
       "spec",
       "Parameter checks per DUT and axis (bias_x|y|z, sensitivity_x|y|z, noise_density_x|y|z, and with a "
-      "cross-term calibration model cross_axis_xy|xz) against the datasheet figures of sensors/datasheet_spec.cpp, which this object overrides per model and axis.",
+      "cross-term calibration model cross_axis_xy|xz, and |yz with the nine-parameter one) against the datasheet figures of sensors/datasheet_spec.cpp, which this object overrides per model and axis.",
       {
           field(&SpecConfig::method,
                 {.key = "method", .type = Type::choice,

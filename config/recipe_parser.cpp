@@ -125,53 +125,60 @@ void parse_offset_stops(const json& j, const std::string& ptr, Issues& issues, R
   }
 }
 
-// A stop at least this far from every multiple of 90° puts gravity between two axes of its sweep
-// plane (|sin 2θ| ≥ sin 20°), which is what makes that plane's cross term observable.
-constexpr double kCrossMinOffAxisDeg = 10.0;
-
-bool off_axis(double angle_deg) {
-  const double r = std::fmod(std::abs(angle_deg), 90.0);
-  return std::min(r, 90.0 - r) >= kCrossMinOffAxisDeg - 1e-9;
-}
 
 // What a schema cannot check about the calibration model: whether the schedule determines it.
-// Only for a schedule that determines bias and scale at all (a Z and a Y sweep of ≥ 3 stops);
-// with one sweep plane the fit is not made and the report says why. A model the recipe names and
-// the schedule cannot determine is an error; the default model falls back to "bias+scale" on such
-// a schedule (so a recipe of stops at multiples of 90° stays valid), and the report names it.
+// Each sweep observes the cross term of its own plane (Z: x–y, Y: x–z, X: y–z) and no other:
+// "bias+scale+cross" needs the Z and the Y sweep, "bias+scale+cross+yz" the X sweep as well.
+// Without a Z and a Y sweep of ≥ 3 stops the 8-parameter fit is not made and the report says why.
+// A model the recipe names and the schedule cannot determine is an error; the default model falls
+// back to "bias+scale" on such a schedule (so a recipe of stops at multiples of 90° stays valid),
+// and the report names it. "auto" chooses among the models the schedule observes, so nothing here.
 void check_calibration_model(const json& j, Issues& issues, Recipe& recipe) {
   const CalibrationModel model = recipe.calibration.model;
+  if (!has_cross_terms(model)) return;
   const bool written = j.is_object() && j.contains("calibration") && j["calibration"].is_object() &&
                        j["calibration"].contains("model");
   const std::string ptr = "/calibration/model";
   std::string name = "\"";
   name.append(to_string(model)).append("\"");
-  if (model == CalibrationModel::bias_scale_cross_yz) {
-    issues.add(ptr, name + " (9 parameters) cannot be determined by any schedule a recipe holds: in the Z sweep "
-                           "gravity lies in the x–y plane and in the Y sweep in the x–z plane, so f_y·f_z = 0 at "
-                           "every stop and |g| is the same whatever the y–z term is (it would need a sweep about "
-                           "X); use \"bias+scale+cross\" (x–y and x–z) or \"bias+scale\"");
-    return;
-  }
-  if (!has_cross_terms(model)) return;
-  const Segment *z = nullptr, *y = nullptr;
+  const Segment* by_axis[3] = {nullptr, nullptr, nullptr};  // indexed by SweepAxis
   std::size_t stops = 0;
   for (const auto& seg : recipe.segments) {
-    (seg.axis == SweepAxis::Z ? z : y) = &seg;
+    if (seg.angles_deg.size() >= 3) by_axis[static_cast<int>(seg.axis)] = &seg;
     stops += seg.angles_deg.size();
   }
-  if (!z || !y || z->angles_deg.size() < 3 || y->angles_deg.size() < 3) return;
+  const Segment* z = by_axis[static_cast<int>(SweepAxis::Z)];
+  const Segment* y = by_axis[static_cast<int>(SweepAxis::Y)];
+  const Segment* x = by_axis[static_cast<int>(SweepAxis::X)];
+  if (has_yz_term(model) && !x) {
+    issues.add(ptr, name + " (9 parameters) cannot be determined without an X sweep of at least 3 stops: in the Z sweep gravity lies in "
+                           "the x–y plane and in the Y sweep in the x–z plane, so f_y·f_z = 0 at every stop and |g| "
+                           "is the same whatever the y–z term is; add {\"axis\": \"X\", ...} to /segments or use "
+                           "\"bias+scale+cross\" (x–y and x–z) or \"auto\"");
+    return;
+  }
+  if (!z || !y) {
+    if (has_yz_term(model))
+      issues.add(ptr, name + " (9 parameters) cannot be determined without a Z, a Y and an X sweep of at least 3 stops each");
+    return;  // the 8-parameter fit is refused with its reason in the report
+  }
   std::vector<std::string> why;
-  for (const Segment* seg : {z, y}) {
+  std::vector<const Segment*> planes{z, y};
+  if (has_yz_term(model)) planes.push_back(x);
+  for (const Segment* seg : planes) {
     bool any = false;
     for (double a : seg->angles_deg) any = any || off_axis(a);
     if (any) continue;
+    const SweepPlane p = sweep_plane(seg->axis);
     // Built by appending: GCC 12 at -O3 warns (-Wrestrict, a false positive) on chains of
     // std::string + char.
     std::string w = "the ";
     w.push_back(to_char(seg->axis));
     w.append(" sweep has no stop at least ").append(format_number(kCrossMinOffAxisDeg));
-    w.append("° from every multiple of 90° (the ").append(seg->axis == SweepAxis::Z ? "x–y" : "x–z");
+    w.append("° from every multiple of 90° (the ");
+    w.push_back("xyz"[p.first]);
+    w.append("–");
+    w.push_back("xyz"[p.second]);
     w.append(" term needs gravity between two axes)");
     why.push_back(std::move(w));
   }
@@ -186,7 +193,7 @@ void check_calibration_model(const json& j, Issues& issues, Recipe& recipe) {
   }
   std::string msg = name + " cannot be determined by this schedule: ";
   for (std::size_t k = 0; k < why.size(); ++k) msg.append(k ? "; " : "").append(why[k]);
-  issues.add(ptr, msg + "; use \"calibration\": {\"model\": \"bias+scale\"} or add such stops");
+  issues.add(ptr, msg + "; use \"calibration\": {\"model\": \"bias+scale\"} (or \"auto\") or add such stops");
 }
 
 }  // namespace

@@ -270,9 +270,19 @@ void check_rig_against_recipe(const RigConfig& rig, const Recipe& recipe) {
   // (rig/changeover.cpp). Like every axis move (rig/turntable.cpp waypoints) it may first go past
   // the target by approach_deg against approach_direction, then come back, so both the target and
   // target − approach_direction·approach_deg must lie within max_travel_deg of home.
+  // The flip turns the fixture about the DUTs' x axis (sim/sweep_geometry.hpp), which keeps x in
+  // the vertical plane: no flip angle puts it along the rotation axis, so an X segment needs the
+  // operator's remount.
+  if (rig.changeover == Changeover::flip_axis)
+    for (std::size_t s = 0; s < recipe.segments.size(); ++s)
+      if (recipe.segments[s].axis == SweepAxis::X)
+        issues.push_back({recipe.source, pointer_append(pointer_append("/segments", s), "axis"),
+                          "expected no X segment with the flip-axis changeover of " + rig.source +
+                              " (the flip turns the fixture about the DUTs' x axis, so it cannot put x along the "
+                              "rotation axis); use \"changeover\": \"remount\" for an X sweep"});
   if (rig.changeover == Changeover::flip_axis && rig.flip) {
     const StepperAxisConfig& f = *rig.flip;
-    for (const SweepAxis axis : {SweepAxis::Z, SweepAxis::Y}) {
+    for (const SweepAxis axis : {SweepAxis::Z, SweepAxis::Y}) {  // X: refused above
       std::optional<std::size_t> segment;
       for (std::size_t s = 0; s < recipe.segments.size() && !segment; ++s)
         if (recipe.segments[s].axis == axis) segment = s;

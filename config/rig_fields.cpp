@@ -288,7 +288,8 @@ const Table& rig_table() {
           field(&R::changeover, {.key = "changeover", .type = Type::choice,
                                 .description = "\"remount\": the operator remounts the fixture between sweeps (the "
                                                "motor is disabled first); \"flip_axis\": a second stepper axis turns "
-                                               "the fixture by 90°."}),
+                                               "the fixture by 90° about the DUTs' x axis (Z and Y sweeps only; an "
+                                               "X sweep needs \"remount\")."}),
           {.key = "flip", .type = Type::object, .expected = "a stepper axis object (changeover is \"flip_axis\")",
            .default_text = "none (flip_axis: required)", .description = "The flip axis.", .table = &axis_table()},
           field(&R::sim, &SimWorldConfig::seed, {.key = "seed", .type = Type::unsigned_integer,

@@ -31,6 +31,11 @@ class FlipChangeover final : public Changeover {
   explicit FlipChangeover(Turntable& flip) : flip_(flip) {}
 
   void prepare(config::SweepAxis axis) override {
+    // Turning about x never brings x onto the rotation axis (load_rig_config refuses this pairing;
+    // here for a caller that built the station by hand).
+    if (axis == config::SweepAxis::X)
+      throw RigFault("the flip axis turns the fixture about the DUTs' x axis and cannot reach the X sweep "
+                     "orientation; use the operator's remount (changeover \"remount\")");
     StepperAxis& a = flip_.axis();
     if (a.has_home() && !a.homed()) flip_.home();
     flip_.move_to(axis == config::SweepAxis::Y ? 90.0 : 0.0);  // no motion when already there

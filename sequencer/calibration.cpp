@@ -15,13 +15,14 @@ struct Eval {
   Eigen::MatrixXd J;
 };
 
-// Parameters p: b (0..2), s (3..5), then with cross terms K_xy (6), K_xz (7).
+// Parameters p: b (0..2), s (3..5), then with cross terms K_xy (6), K_xz (7), and K_yz (8).
 Eigen::Matrix3d cosines(const Eigen::VectorXd& p) {
   Eigen::Matrix3d k = Eigen::Matrix3d::Identity();
   if (p.size() >= 8) {
     k(0, 1) = k(1, 0) = p[6];
     k(0, 2) = k(2, 0) = p[7];
   }
+  if (p.size() >= 9) k(1, 2) = k(2, 1) = p[8];
   return k;
 }
 
@@ -46,13 +47,18 @@ Eval evaluate(const std::vector<Eigen::Vector3d>& m, const Eigen::VectorXd& p, d
       e.J(i, 6) = -w[0] * w[1] * inv_n;
       e.J(i, 7) = -w[0] * w[2] * inv_n;
     }
+    if (np >= 9) e.J(i, 8) = -w[1] * w[2] * inv_n;
   }
   return e;
 }
 
 bool admissible(const Eigen::VectorXd& p) {
   if (p.segment<3>(3).minCoeff() <= 0) return false;
-  // K must stay positive definite, and a cosine beyond 0.5 (60° between axes) is no accelerometer.
+  // K must stay positive definite, and a cosine beyond 0.5 (60° between axes) is no accelerometer:
+  // det K = 1 − K_xy² − K_xz² − K_yz² + 2·K_xy·K_xz·K_yz above 0.5.
+  if (p.size() >= 9)
+    return std::abs(p[6]) < 0.5 && std::abs(p[7]) < 0.5 && std::abs(p[8]) < 0.5 &&
+           1 - p[6] * p[6] - p[7] * p[7] - p[8] * p[8] + 2 * p[6] * p[7] * p[8] > 0.5;
   if (p.size() >= 8) return std::abs(p[6]) < 0.5 && std::abs(p[7]) < 0.5 && p[6] * p[6] + p[7] * p[7] < 0.5;
   return true;
 }
@@ -65,6 +71,7 @@ Eigen::Vector3d calibrated_force(const Calibration& c, const Eigen::Vector3d& me
   Eigen::Matrix3d k = Eigen::Matrix3d::Identity();
   k(0, 1) = k(1, 0) = c.cross_axis[0];
   k(0, 2) = k(2, 0) = c.cross_axis[1];
+  k(1, 2) = k(2, 1) = c.cross_axis[2];  // 0 unless fitted
   const Eigen::Matrix3d gram = c.scale_factor.asDiagonal() * k * c.scale_factor.asDiagonal();
   const Eigen::Matrix3d l = gram.llt().matrixL();
   return l.triangularView<Eigen::Lower>().solve(d);
@@ -78,34 +85,69 @@ Calibration fit_bias_scale(const std::vector<SegmentResult>& segments, double g)
   return fit_calibration(segments, g, config::CalibrationModel::bias_scale);
 }
 
-Calibration fit_calibration(const std::vector<SegmentResult>& segments, double g, config::CalibrationModel model) {
+namespace {
+
+// The cross terms, in parameter order, and the sweep that observes each.
+constexpr config::SweepAxis kTermSweep[3] = {config::SweepAxis::Z, config::SweepAxis::Y, config::SweepAxis::X};
+constexpr const char* kTermName[3] = {"cross_axis_xy", "cross_axis_xz", "cross_axis_yz"};
+
+struct Stops {
+  std::vector<Eigen::Vector3d> m, um;  // stop means and their standard uncertainties
+  std::array<bool, 3> plane{};         // by SweepAxis: a sweep of at least 3 stops
+  std::array<bool, 3> off_axis{};      // ... with a stop between two of its axes (its cross term)
+  int planes() const { return plane[0] + plane[1] + plane[2]; }
+  bool observes(int term) const {
+    const auto a = static_cast<size_t>(kTermSweep[term]);
+    return plane[a] && off_axis[a];
+  }
+};
+
+Stops gather(const std::vector<SegmentResult>& segments) {
+  Stops d;
+  for (const auto& seg : segments) {
+    const auto a = static_cast<size_t>(seg.axis);
+    for (const auto& st : seg.stops) {
+      d.m.push_back(st.mean_mps2);
+      d.um.push_back(mean_u_mps2(st));
+      d.off_axis[a] = d.off_axis[a] || config::off_axis(st.angle_deg);
+    }
+    d.plane[a] = d.plane[a] || seg.stops.size() >= 3;
+  }
+  return d;
+}
+
+// One model's fit; `cand` gets its figures (RSS, χ²/dof) whether or not the fit counts as a
+// calibration.
+Calibration fit_model(const Stops& d, double g, config::CalibrationModel model, ModelCandidate& cand) {
   Calibration c;
   c.model = model;
+  cand.model = model;
   const int np = config::parameter_count(model);
-  std::vector<Eigen::Vector3d> m, um;  // stop means and their standard uncertainties
-  bool z = false, y = false;
-  for (const auto& seg : segments) {
-    for (const auto& st : seg.stops) {
-      m.push_back(st.mean_mps2);
-      um.push_back(mean_u_mps2(st));
-    }
-    (seg.axis == config::SweepAxis::Z ? z : y) |= seg.stops.size() >= 3;
-  }
+  const auto& m = d.m;
+  const auto& um = d.um;
   c.stops = static_cast<int>(m.size());
-  if (model == config::CalibrationModel::bias_scale_cross_yz) {
-    c.reason = "the y-z cross term is not observable from a Z and a Y sweep (f_y·f_z = 0 at every stop)";
+  auto refuse = [&](std::string why) {
+    c.fitted = false;
+    c.reason = std::move(why);
+    cand.fitted = false;
+    cand.reason = c.reason;
     return c;
-  }
-  // One sweep plane leaves the swept-about axis' scale unobservable (it never sees gravity).
-  if (!z || !y) {
-    c.reason = "needs a Z and a Y sweep of at least 3 stops each";
-    return c;
+  };
+  if (config::has_yz_term(model) && !d.plane[static_cast<size_t>(config::SweepAxis::X)])
+    return refuse("the y-z cross term is not observable from a Z and a Y sweep (f_y·f_z = 0 at every stop): it needs "
+                  "an X sweep");
+  // One sweep plane leaves the swept-about axis' scale unobservable (it never sees gravity); the
+  // cross terms each need their own plane.
+  if (config::has_yz_term(model)) {
+    if (d.planes() < 3) return refuse("needs a Z, a Y and an X sweep of at least 3 stops each");
+  } else if (config::has_cross_terms(model)) {
+    if (!d.plane[0] || !d.plane[1]) return refuse("needs a Z and a Y sweep of at least 3 stops each");
+  } else if (d.planes() < 2) {
+    return refuse(d.plane[2] ? "needs two of the Z, Y and X sweeps of at least 3 stops each"
+                             : "needs a Z and a Y sweep of at least 3 stops each");
   }
   const size_t min_stops = np == 6 ? 8 : static_cast<size_t>(np) + 2;
-  if (m.size() < min_stops) {
-    c.reason = fmt::format("needs at least {} stops", min_stops);
-    return c;
-  }
+  if (m.size() < min_stops) return refuse(fmt::format("needs at least {} stops", min_stops));
   Eigen::VectorXd p = Eigen::VectorXd::Zero(np);
   p.segment<3>(3).setOnes();
   double lambda = 1e-3;
@@ -141,17 +183,12 @@ Calibration fit_calibration(const std::vector<SegmentResult>& segments, double g
       }
     }
   }
-  if (!converged) {
-    c.reason = "did not converge in 100 iterations";
-    return c;
-  }
+  if (!converged) return refuse("did not converge in 100 iterations");
   const Eigen::MatrixXd A = e.J.transpose() * e.J;
   Eigen::FullPivLU<Eigen::MatrixXd> lu(A);
-  if (!lu.isInvertible()) {
-    c.reason = np == 6 ? "the stops do not determine all six parameters"
-                       : fmt::format("the stops do not determine all {} parameters", np);
-    return c;
-  }
+  if (!lu.isInvertible())
+    return refuse(np == 6 ? "the stops do not determine all six parameters"
+                          : fmt::format("the stops do not determine all {} parameters", np));
   const double dof = static_cast<double>(m.size()) - np;
   const double sigma2 = cost / dof;
   // The covariance from the stop means' own uncertainties: residual i moves by −J(i,k) per unit of
@@ -169,9 +206,12 @@ Calibration fit_calibration(const std::vector<SegmentResult>& segments, double g
     for (int k = 0; k < 3; ++k) v[i] += e.J(i, k) * e.J(i, k) * um[i][k] * um[i][k];
   }
   Eigen::MatrixXd cov = sigma2 * ainv;
+  cand.rss = cost;
+  cand.dof = static_cast<int>(dof);
   if (v.minCoeff() > 0) {
     const Eigen::MatrixXd meat = e.J.transpose() * v.asDiagonal() * e.J;
     const double chi2_red = e.r.cwiseAbs2().cwiseQuotient(v).sum() / dof;
+    cand.chi2_dof = chi2_red;
     cov = ainv * meat * ainv;
     if (chi2_red > 1 + 3 * std::sqrt(2 / dof)) cov *= chi2_red;
   }
@@ -182,11 +222,10 @@ Calibration fit_calibration(const std::vector<SegmentResult>& segments, double g
     c.bias_u_mps2[k] = std::sqrt(std::max(0.0, cov(k, k)));
     c.scale_u[k] = std::sqrt(std::max(0.0, cov(3 + k, 3 + k)));
   }
-  if (np >= 8)
-    for (int k = 0; k < 2; ++k) {
-      c.cross_axis[k] = p[6 + k];
-      c.cross_axis_u[k] = std::sqrt(std::max(0.0, cov(6 + k, 6 + k)));
-    }
+  for (int k = 0; k < np - 6; ++k) {
+    c.cross_axis[k] = p[6 + k];
+    c.cross_axis_u[k] = std::sqrt(std::max(0.0, cov(6 + k, 6 + k)));
+  }
   c.residual_std_mps2 = std::sqrt(sigma2);
   // A fit whose parameters the stops barely pin down is no calibration: say so rather than
   // report figures (and let the rig check lean on them).
@@ -198,8 +237,120 @@ Calibration fit_calibration(const std::vector<SegmentResult>& segments, double g
                        : fmt::format("poorly determined by these stops (u(s) up to {:.3g}, u(b) up to {:.3g} m/s^2, "
                                      "u(cross) up to {:.3g} %)",
                                      c.scale_u.maxCoeff(), c.bias_u_mps2.maxCoeff(), 100 * c.cross_axis_u.maxCoeff());
+    cand.reason = c.reason;
   }
+  cand.fitted = c.fitted;
   return c;
+}
+
+std::string p_text(double p) { return p < 1e-6 ? "< 1e-6" : fmt::format("= {:.2g}", p); }
+
+}  // namespace
+
+double f_distribution_upper_tail(double f, double d1, double d2) {
+  if (!(f > 0)) return 1.0;
+  // P(F > f) = I_x(d2/2, d1/2) with x = d2/(d2 + d1·f): the regularised incomplete beta function
+  // from its continued fraction (modified Lentz), evaluated on the side where it converges fast.
+  auto beta_cf = [](double a, double b, double x) {
+    constexpr double tiny = 1e-300;
+    auto guard = [](double v) { return std::abs(v) < tiny ? tiny : v; };
+    double c = 1, d = 1 / guard(1 - (a + b) * x / (a + 1));
+    double h = d;
+    for (int m = 1; m <= 300; ++m) {
+      const double m2 = 2.0 * m;
+      double aa = m * (b - m) * x / ((a - 1 + m2) * (a + m2));
+      d = 1 / guard(1 + aa * d);
+      c = guard(1 + aa / c);
+      h *= d * c;
+      aa = -(a + m) * (a + b + m) * x / ((a + m2) * (a + 1 + m2));
+      d = 1 / guard(1 + aa * d);
+      c = guard(1 + aa / c);
+      const double del = d * c;
+      h *= del;
+      if (std::abs(del - 1) < 1e-14) break;
+    }
+    return h;
+  };
+  auto ibeta = [&](double a, double b, double x) {
+    if (x <= 0) return 0.0;
+    if (x >= 1) return 1.0;
+    const double front =
+        std::exp(std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) + b * std::log1p(-x));
+    if (x < (a + 1) / (a + b + 2)) return front * beta_cf(a, b, x) / a;
+    return 1 - front * beta_cf(b, a, 1 - x) / b;
+  };
+  return std::clamp(ibeta(d2 / 2, d1 / 2, d2 / (d2 + d1 * f)), 0.0, 1.0);
+}
+
+Calibration fit_calibration(const std::vector<SegmentResult>& segments, double g, config::CalibrationModel model) {
+  const Stops d = gather(segments);
+  std::vector<std::string> unobservable;
+  for (int t = 0; t < 3; ++t)
+    if (!d.observes(t)) unobservable.push_back(kTermName[t]);
+  // The candidates: bias+scale, and each cross-term model whose terms the schedule observes.
+  std::vector<config::CalibrationModel> models{config::CalibrationModel::bias_scale};
+  if (d.observes(0) && d.observes(1)) {
+    models.push_back(config::CalibrationModel::bias_scale_cross);
+    if (d.observes(2)) models.push_back(config::CalibrationModel::bias_scale_cross_yz);
+  }
+  std::vector<Calibration> fits;
+  std::vector<ModelCandidate> cands;
+  for (auto mdl : models) {
+    ModelCandidate cand;
+    fits.push_back(fit_model(d, g, mdl, cand));
+    cands.push_back(std::move(cand));
+  }
+  // Nested F-tests, simplest first: a larger model replaces the chosen one only when its extra
+  // terms take out significantly more than noise would.
+  size_t chosen = 0;
+  std::string why = fmt::format("{} ({} parameters) is the simplest model", config::to_string(models[0]),
+                                config::parameter_count(models[0]));
+  if (models.size() == 1) why += " this schedule observes";
+  for (size_t k = 1; k < fits.size(); ++k) {
+    const ModelCandidate &small = cands[chosen], &large = cands[k];
+    if (!large.fitted) continue;
+    if (!small.fitted) {  // nothing to compare against: take the one that fits
+      why = fmt::format("{} fitted and {} did not ({})", config::to_string(large.model), config::to_string(small.model),
+                        small.reason);
+      chosen = k;
+      continue;
+    }
+    const int dp = config::parameter_count(large.model) - config::parameter_count(small.model);
+    const double f = large.rss > 0 ? std::max(0.0, (small.rss - large.rss) / dp) / (large.rss / large.dof) : 0.0;
+    const double pv = large.rss > 0 ? f_distribution_upper_tail(f, dp, large.dof) : 1.0;
+    cands[k].f = f;
+    cands[k].p_value = pv;
+    if (pv < kModelChoiceAlpha) {
+      why = fmt::format("{}: its {} more terms take out more of the residual than noise would, over {} (F = {:.4g}, "
+                        "p {} < {:g})",
+                        config::to_string(large.model), dp, config::to_string(small.model), f, p_text(pv),
+                        kModelChoiceAlpha);
+      chosen = k;
+    } else {
+      why += fmt::format("; {} takes out no more than noise would (F = {:.3g}, p {} ≥ {:g})",
+                         config::to_string(large.model), f, p_text(pv), kModelChoiceAlpha);
+    }
+  }
+  Calibration out;
+  ModelChoice choice;
+  choice.requested = model;
+  if (model == config::CalibrationModel::automatic) {
+    out = fits[chosen];
+    choice.reason = why;
+  } else {
+    const auto it = std::find(models.begin(), models.end(), model);
+    if (it != models.end()) {
+      out = fits[static_cast<size_t>(it - models.begin())];
+    } else {  // not observable here: the fit refuses with its reason
+      ModelCandidate unused;
+      out = fit_model(d, g, model, unused);
+    }
+    choice.reason = "requested by the recipe";
+  }
+  choice.candidates = std::move(cands);
+  out.choice = std::move(choice);
+  out.unobservable = std::move(unobservable);
+  return out;
 }
 
 PairEstimate pair_bias_scale(const std::vector<SegmentResult>& segments, double g) {

@@ -1,24 +1,35 @@
 #pragma once
-// Beyond the paper: a calibration (per-axis bias and scale factor, and with the default model the
-// non-orthogonality of the x–y and x–z sensing axes) fitted to all stops of all segments, with
-// standard uncertainties. Eq. 2 takes each offset from one stop and so folds any scale error into
-// it, (s−1)·g; the fit separates the two because the stops span both planes.
+// Beyond the paper: a calibration (per-axis bias and scale factor, and with a cross-term model the
+// non-orthogonality of the sensing axes) fitted to all stops of all segments, with standard
+// uncertainties. Eq. 2 takes each offset from one stop and so folds any scale error into it,
+// (s−1)·g; the fit separates the two because the stops span more than one plane.
 //
 // The chip reads m = A·f + b, A = diag(s₀)·(I + C)·M (C cross-axis terms, M mounting rotation).
 // |f| = g_local at every stop says nothing about where the axes point, only about the Gram matrix
 // G = A·Aᵀ of the sensing directions: m satisfies (m − b)ᵀ G⁻¹ (m − b) = g². Written
 // G = D·K·D with D = diag(s), s_i the length of sensing direction i (the scale factor), and K the
 // cosines between the directions (K_ii = 1, K_ij = cos ≈ C_ij + C_ji to first order):
-//   bias+scale        K = I (6 parameters: b, s);
-//   bias+scale+cross  K_xy, K_xz fitted, K_yz = 0 (8 parameters). In a Z sweep gravity lies in the
-//                     x–y plane and in a Y sweep in the x–z plane, so f_y·f_z = 0 at every stop and
-//                     |g| does not depend on K_yz at all: it is not observable, and fixing it at 0
-//                     changes the others only at second order. The antisymmetric part of C is a
-//                     rotation, as invisible to |g| as the mounting is.
+//   bias+scale           K = I (6 parameters: b, s);
+//   bias+scale+cross     K_xy, K_xz fitted, K_yz = 0 (8 parameters);
+//   bias+scale+cross+yz  K_xy, K_xz, K_yz (9 parameters, as imu_tk's).
+// Each sweep observes the cosine of its own plane and no other: in a Z sweep gravity lies in the
+// x–y plane (K_xy), in a Y sweep in x–z (K_xz), in an X sweep in y–z (K_yz); without the X sweep
+// f_y·f_z = 0 at every stop and |g| does not depend on K_yz at all. It is then not observable,
+// named so in the report (Calibration::unobservable), and fixed at 0, which changes the others only
+// at second order (≈ K_yz·K_xz on K_xy). The antisymmetric part of C is a rotation, as invisible to
+// |g| as the mounting is.
 // Least squares on r_i = √((m_i − b)ᵀ G⁻¹ (m_i − b)) − g_local (Levenberg–Marquardt). Covariance
 // from the stop means' own uncertainties (std/√n_eff): A⁻¹·JᵀVJ·A⁻¹, V_i = Σ_k J(i,k)²·u(m_ik)²,
 // A = JᵀJ, scaled by χ²/dof when the residuals are beyond what V explains (model error); σ²·A⁻¹
 // with σ² = Σr²/(n − p) when the stops carry no spread.
+//
+// Model choice ("auto"): the observable models are fitted, simplest first, and a larger one is
+// taken only when an F-test of the nested pair says its extra terms explain the residual:
+// F = ((RSS_small − RSS_large)/Δp) / (RSS_large/dof_large) above the F(Δp, dof_large) quantile at
+// kModelChoiceAlpha. An F-test, not χ²/dof against the noise model alone: a warming die or any other
+// unmodelled drift leaves every model's χ²/dof above 1, and "the simplest model with χ²/dof ≈ 1"
+// would then be none; F asks only whether the terms added take out more than noise would. The
+// χ²/dof of each candidate is reported beside it.
 #include <array>
 #include <optional>
 #include <string>
@@ -30,18 +41,39 @@
 
 namespace tr::sequencer {
 
+// One model the choice looked at.
+struct ModelCandidate {
+  config::CalibrationModel model = config::CalibrationModel::bias_scale;
+  bool fitted = false;
+  std::string reason;   // why not fitted
+  double chi2_dof = 0;  // Σ r²/V over dof (0 when the stops carry no spread)
+  int dof = 0;          // stops − parameters
+  double rss = 0;       // Σ r² [m²/s⁴]
+  // F-test against the model chosen before this one was looked at (none for the simplest).
+  std::optional<double> f, p_value;
+};
+
+struct ModelChoice {
+  config::CalibrationModel requested = config::CalibrationModel::bias_scale_cross;
+  std::vector<ModelCandidate> candidates;  // the observable models, simplest first
+  std::string reason;                      // why the model used is the one used
+};
+
 struct Calibration {
-  config::CalibrationModel model = config::CalibrationModel::bias_scale_cross;
+  config::CalibrationModel model = config::CalibrationModel::bias_scale_cross;  // the one fitted (never automatic)
   bool fitted = false;
   std::string reason;  // why not fitted (too few stops, one plane only, no convergence)
   Eigen::Vector3d bias_mps2 = Eigen::Vector3d::Zero();
   Eigen::Vector3d scale_factor = Eigen::Vector3d::Ones();
   Eigen::Vector3d bias_u_mps2 = Eigen::Vector3d::Zero();  // standard uncertainty
   Eigen::Vector3d scale_u = Eigen::Vector3d::Zero();
-  // Non-orthogonality of the sensing axes: cosine between x and y, x and z (fraction, not %);
-  // zero and not fitted in the bias+scale model.
-  Eigen::Vector2d cross_axis = Eigen::Vector2d::Zero();
-  Eigen::Vector2d cross_axis_u = Eigen::Vector2d::Zero();
+  // Non-orthogonality of the sensing axes: cosine between x and y, x and z, y and z (fraction, not
+  // %); zero and not fitted where the model has no such term (yz: only bias+scale+cross+yz).
+  Eigen::Vector3d cross_axis = Eigen::Vector3d::Zero();
+  Eigen::Vector3d cross_axis_u = Eigen::Vector3d::Zero();
+  ModelChoice choice;
+  // Terms the schedule cannot observe ("cross_axis_yz" without an X sweep), whatever the model.
+  std::vector<std::string> unobservable;
   double residual_std_mps2 = 0;  // spread of |g| after the full correction, over all stops
   int iterations = 0;
   int stops = 0;
@@ -54,9 +86,16 @@ inline constexpr double kMaxScaleU = 2e-3;     // 0.2 % of scale
 inline constexpr double kMaxBiasUMps2 = 0.02;  // 2 mg
 inline constexpr double kMaxCrossU = 5e-3;     // 0.5 % of non-orthogonality (24+24 stops: ≈ 1e-4 %)
 
-// The fit of `model` (bias_scale_cross_yz is refused: not observable, see above).
+// Significance of the F-test that takes a larger model (see above): 1 %.
+inline constexpr double kModelChoiceAlpha = 0.01;
+
+// The fit of `model` (bias_scale_cross_yz is refused without an X sweep: not observable, see
+// above); `automatic` fits the observable models and keeps the one the F-tests choose. Either way
+// choice.candidates holds every observable model's fit figures.
 Calibration fit_calibration(const std::vector<SegmentResult>& segments, double g_local_mps2,
                             config::CalibrationModel model);
+// P(F(d1, d2) > f): the upper tail of Fisher's F distribution.
+double f_distribution_upper_tail(double f, double d1, double d2);
 // The six-parameter fit: fit_calibration(..., bias_scale).
 Calibration fit_bias_scale(const std::vector<SegmentResult>& segments, double g_local_mps2);
 

@@ -133,9 +133,11 @@ std::vector<RecordedDevice> read_capture(const std::string& path) {
     const std::string where = path + ":" + std::to_string(lineno);
     const auto cells = split(line);
     if (cells.size() != 7) throw std::runtime_error(where + ": expected 7 columns, found " + std::to_string(cells.size()));
-    if (cells[1] != "Z" && cells[1] != "Y")
-      throw std::runtime_error(where + ": column segment: expected \"Z\" or \"Y\", found \"" + cells[1] + "\"");
-    const auto axis = cells[1] == "Z" ? config::SweepAxis::Z : config::SweepAxis::Y;
+    const auto spelled = std::find_if(std::begin(config::kSweepAxisSpellings), std::end(config::kSweepAxisSpellings),
+                                      [&](const auto& s) { return cells[1] == s.text; });
+    if (spelled == std::end(config::kSweepAxisSpellings))
+      throw std::runtime_error(where + ": column segment: expected \"Z\", \"Y\" or \"X\", found \"" + cells[1] + "\"");
+    const auto axis = spelled->value;
     const double angle = number(cells[2], where, "angle_deg");
     const double t = number(cells[3], where, "t_s");
     const Eigen::Vector3d a(number(cells[4], where, "ax_mps2"), number(cells[5], where, "ay_mps2"),

@@ -195,10 +195,13 @@ std::vector<Check> judge_parameters(const ParameterEstimates& e, config::ChipMod
                                   : fmt::format("sensitivity_{} not determined ({}): {}", ax, method, why);
     out.push_back(std::move(cs));
   }
-  // The sensing axes' non-orthogonality, from the fit whatever the method (the pairs cannot see it).
+  // The sensing axes' non-orthogonality, from the fit whatever the method (the pairs cannot see it):
+  // x–y and x–z with a cross-term model, y–z only with the nine-parameter one (an X sweep observes
+  // it; without one it is named unobservable in the report, and not judged).
   const bool cross = e.fit && config::has_cross_terms(e.fit->model);
-  for (int k = 0; k < 2 && bias_scale && cross; ++k) {
-    static const char* const kPair[2] = {"xy", "xz"};
+  const int terms = cross && config::has_yz_term(e.fit->model) ? 3 : 2;
+  for (int k = 0; k < terms && bias_scale && cross; ++k) {
+    static const char* const kPair[3] = {"xy", "xz", "yz"};
     const std::string name = std::string("cross_axis_") + kPair[k];
     const double v = e.fit->fitted ? 100 * e.fit->cross_axis[k] : nan;
     const double tol = es.cross_axis_tol_pct;
@@ -246,11 +249,15 @@ std::vector<Check> judge_self_test(const sensors::SelfTestResult& st, config::Ch
 namespace {
 
 // The direction of gravity in the sensor frame the schedule puts a stop at (sim/sweep_geometry.hpp
-// and README "default mount"): Z sweep g·(cos θ, sin θ, 0), Y sweep g·(cos θ, 0, sin θ).
+// and README "default mount"): Z sweep g·(cos θ, sin θ, 0), Y sweep g·(cos θ, 0, sin θ), X sweep
+// g·(0, cos θ, sin θ) (config::sweep_plane).
 Eigen::Vector3d nominal_gravity(config::SweepAxis seg, double angle_deg) {
   const double t = angle_deg * M_PI / 180.0;
-  return seg == config::SweepAxis::Z ? Eigen::Vector3d(std::cos(t), std::sin(t), 0)
-                                     : Eigen::Vector3d(std::cos(t), 0, std::sin(t));
+  const config::SweepPlane p = config::sweep_plane(seg);
+  Eigen::Vector3d e = Eigen::Vector3d::Zero();
+  e[p.first] = std::cos(t);
+  e[p.second] = std::sin(t);
+  return e;
 }
 
 struct StopRef {

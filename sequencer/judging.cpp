@@ -1,5 +1,6 @@
 #include "sequencer/judging.hpp"
 
+#include <array>
 #include <stdexcept>
 
 #include <spdlog/spdlog.h>
@@ -26,11 +27,12 @@ CalibrationRecord calibrate(const DeviceAnalysis& a, double g_local_mps2, double
 }
 
 // Whether the schedule can determine bias and scale of every axis at all (the fit's precondition, and
-// each axis along ±g for the pairs needs both sweep planes too): a Z and a Y sweep of ≥ 3 stops.
+// each axis along ±g for the pairs needs two sweep planes too): two of the Z, Y and X sweeps of
+// ≥ 3 stops (each axis lies in two of the three planes).
 bool schedule_determines_bias_scale(const config::Recipe& recipe) {
-  bool z = false, y = false;
-  for (const auto& seg : recipe.segments) (seg.axis == config::SweepAxis::Z ? z : y) |= seg.angles_deg.size() >= 3;
-  return z && y;
+  std::array<bool, 3> plane{};
+  for (const auto& seg : recipe.segments) plane[static_cast<size_t>(seg.axis)] |= seg.angles_deg.size() >= 3;
+  return plane[0] + plane[1] + plane[2] >= 2;
 }
 
 }  // namespace

@@ -145,10 +145,10 @@ void write_and_verify_offsets(const std::vector<OffsetTarget>& targets, hal::Clo
       add_check(d, c);
     }
 
-    // 3. The residual bias, from antipodal positions: X at 0/180, the other in-plane axis at
-    // 90/270, the rotation axis (0 g) from all four.
-    const int k2 = orientation == config::SweepAxis::Z ? 1 : 2;
-    const int kr = orientation == config::SweepAxis::Z ? 2 : 1;
+    // 3. The residual bias, from antipodal positions: the sweep plane's first axis (x, or y in the
+    // X orientation) at 0/180, the other in-plane axis at 90/270, the rotation axis (0 g) from all four.
+    const config::SweepPlane plane = config::sweep_plane(orientation);
+    const int k1 = plane.first, k2 = plane.second, kr = plane.about;
     std::vector<std::vector<StopResult>> at;  // [position][dut]
     for (double ang : angles) {
       table.move_to(ang);
@@ -173,7 +173,7 @@ void write_and_verify_offsets(const std::vector<OffsetTarget>& targets, hal::Clo
         bv.axis_angles_deg[k] = {angles[p], angles[q]};
         bv.along_gravity[k] = true;
       };
-      pair(0, 0, 1);
+      pair(k1, 0, 1);
       pair(k2, 2, 3);
       bv.residual_bias_mps2[kr] = 0.25 * (m[0][kr] + m[1][kr] + m[2][kr] + m[3][kr]);
       bv.residual_bias_u_mps2[kr] =

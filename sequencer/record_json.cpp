@@ -88,6 +88,19 @@ void pairs_and_noise(json& j, const CalibrationRecord& cr) {
 json calibration_json(const CalibrationRecord& cr) {
   const Calibration& c = cr.fit;
   json j = {{"model", config::to_string(c.model)}, {"fitted", c.fitted}};
+  // How the model came to be the one used, and the terms the schedule cannot see (added fields).
+  json cands = json::array();
+  for (const auto& m : c.choice.candidates) {
+    json cj = {{"model", config::to_string(m.model)}, {"fitted", m.fitted}, {"dof", m.dof}};
+    cj["chi2_dof"] = m.fitted && m.chi2_dof > 0 ? json(m.chi2_dof) : json(nullptr);
+    if (m.f) cj["f"] = *m.f;
+    if (m.p_value) cj["p_value"] = *m.p_value;
+    if (!m.reason.empty()) cj["reason"] = m.reason;
+    cands.push_back(std::move(cj));
+  }
+  j["model_choice"] = {{"requested", config::to_string(c.choice.requested)}, {"candidates", std::move(cands)},
+                       {"reason", c.choice.reason}};
+  j["unobservable"] = c.unobservable;
   if (!c.fitted) {
     j["reason"] = c.reason;
     pairs_and_noise(j, cr);
@@ -100,6 +113,10 @@ json calibration_json(const CalibrationRecord& cr) {
   if (config::has_cross_terms(c.model)) {
     j["cross_axis_pct"] = {{"xy", 100 * c.cross_axis[0]}, {"xz", 100 * c.cross_axis[1]}};
     j["cross_axis_u_pct"] = {{"xy", 100 * c.cross_axis_u[0]}, {"xz", 100 * c.cross_axis_u[1]}};
+    if (config::has_yz_term(c.model)) {
+      j["cross_axis_pct"]["yz"] = 100 * c.cross_axis[2];
+      j["cross_axis_u_pct"]["yz"] = 100 * c.cross_axis_u[2];
+    }
   }
   j["residual_std_mps2"] = c.residual_std_mps2;
   j["iterations"] = c.iterations;

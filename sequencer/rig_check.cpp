@@ -69,11 +69,11 @@ std::optional<RigCheckRecord> check_table_angles(const std::vector<DeviceRecord>
     if (any_fit && !trusted(d)) continue;
     for (size_t s = 0; s < d.analysis.segments.size(); ++s) {
       const auto& seg = d.analysis.segments[s];
-      const int k2 = seg.axis == config::SweepAxis::Z ? 1 : 2;  // the other axis of the sweep plane
+      const config::SweepPlane plane = config::sweep_plane(seg.axis);  // θ from `first` toward `second`
       std::vector<double> e;
       for (const auto& st : seg.stops) {
         const Eigen::Vector3d a = calibrated(d, st.mean_mps2);
-        e.push_back(wrap180(std::atan2(a[k2], a[0]) * 180.0 / std::numbers::pi - st.angle_deg));
+        e.push_back(wrap180(std::atan2(a[plane.second], a[plane.first]) * 180.0 / std::numbers::pi - st.angle_deg));
       }
       if (e.size() < 2) continue;
       // This DUT's mounting in the fixture is not the table's fault. It is taken at the segment's

@@ -78,7 +78,9 @@ SimRig::SimRig(const config::RigConfig& rig, const config::Recipe& recipe)
     auto& b = buses_[d.bus];
     if (!b) b = std::make_unique<SimI2cBus>(d.bus);
     ForceFn force = [this](hal::Nanos t) {
-      return specific_force(table_->angle_deg(t), fixture_flip_deg(t), g_);
+      // Z and Y as the flip angle they always were (bit for bit: the recorded goldens rest on it).
+      if (flip_ || mount_ != config::SweepAxis::X) return specific_force(table_->angle_deg(t), fixture_flip_deg(t), g_);
+      return specific_force(table_->angle_deg(t), mount_, g_);
     };
     const uint64_t seed = splitmix64(rig.sim.seed * 1000003ull + i);
     b->attach(d.address, make_chip_model(d, clock_, std::move(force), seed,
@@ -101,7 +103,7 @@ SimI2cBus& SimRig::bus(const std::string& name) {
 
 double SimRig::fixture_flip_deg(hal::Nanos t) const {
   // The flip axis frame is the fixture orientation: 0 deg = Z sweep, 90 deg = Y sweep.
-  return flip_ ? flip_->angle_deg(t) : remount_deg_;
+  return flip_ ? flip_->angle_deg(t) : mount_ == config::SweepAxis::Y ? 90.0 : 0.0;
 }
 
 }  // namespace tr::sim

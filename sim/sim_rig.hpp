@@ -40,8 +40,8 @@ class SimRig {
   double true_gravity_mps2() const { return g_; }
 
   // The operator remounted the fixture (remount changeover).
-  void remount(config::SweepAxis axis) { remount_deg_ = axis == config::SweepAxis::Y ? 90.0 : 0.0; }
-  double fixture_flip_deg(hal::Nanos t) const;
+  void remount(config::SweepAxis axis) { mount_ = axis; }
+  double fixture_flip_deg(hal::Nanos t) const;  // flip axis angle (remount: 0 Z, 90 Y; X is no flip angle)
 
  private:
   SimClock clock_;
@@ -52,7 +52,7 @@ class SimRig {
   std::unique_ptr<SimStepperModel> table_, flip_;
   std::vector<config::SimDeviceConfig> devices_;
   double g_ = 9.80665;
-  double remount_deg_ = 0;
+  config::SweepAxis mount_ = config::SweepAxis::Z;  // the operator's last remount
 };
 
 // Datasheet-typical errors for a device the recipe names but the rig does not describe: biases

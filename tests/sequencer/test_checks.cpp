@@ -253,8 +253,8 @@ TEST(ParameterChecks, CrossAxisChecksJudgeTheFittedNonOrthogonality) {
   fit.fitted = true;
   fit.bias_u_mps2 = {1e-4, 1e-4, 1e-4};
   fit.scale_u = {1e-5, 1e-5, 1e-5};
-  fit.cross_axis = {0.0304, -0.0199};  // xy 3.04 % beyond ±2 %; xz −1.99 %, within 2u of the edge
-  fit.cross_axis_u = {1e-4, 1e-4};
+  fit.cross_axis = {0.0304, -0.0199, 0};  // xy 3.04 % beyond ±2 %; xz −1.99 %, within 2u of the edge
+  fit.cross_axis_u = {1e-4, 1e-4, 0};
   tr::sequencer::NoiseEstimate noise;
   const tr::sequencer::ParameterEstimates e{&fit, nullptr, &noise};
   for (auto model : {tr::config::ChipModel::mpu9250, tr::config::ChipModel::lsm9ds1}) {

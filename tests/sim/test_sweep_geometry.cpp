@@ -27,3 +27,24 @@ TEST(SweepGeometry, YSweepKeepsYHorizontal) {
   EXPECT_NEAR(specific_force(90, 90, 9.8).z(), 9.8, 1e-12);
   EXPECT_NEAR(specific_force(270, 90, 9.8).z(), -9.8, 1e-12);
 }
+
+TEST(SweepGeometry, XSweepKeepsXHorizontal) {
+  using tr::config::SweepAxis;
+  for (double a = 0; a < 360; a += 15) {
+    const auto f = specific_force(a, SweepAxis::X, 9.8123);
+    EXPECT_EQ(f.x(), 0.0);
+    EXPECT_NEAR(f.norm(), 9.8123, 1e-12);
+  }
+  EXPECT_NEAR(specific_force(0, SweepAxis::X, 9.8).y(), 9.8, 1e-12);
+  EXPECT_NEAR(specific_force(90, SweepAxis::X, 9.8).z(), 9.8, 1e-12);
+  EXPECT_NEAR(specific_force(180, SweepAxis::X, 9.8).y(), -9.8, 1e-12);
+  EXPECT_NEAR(specific_force(270, SweepAxis::X, 9.8).z(), -9.8, 1e-12);
+}
+
+TEST(SweepGeometry, RemountedZAndYAgreeWithTheFlipAngles) {
+  using tr::config::SweepAxis;
+  for (double a = 0; a < 360; a += 15) {
+    EXPECT_NEAR((specific_force(a, SweepAxis::Z, 9.8) - specific_force(a, 0.0, 9.8)).norm(), 0.0, 1e-12);
+    EXPECT_NEAR((specific_force(a, SweepAxis::Y, 9.8) - specific_force(a, 90.0, 9.8)).norm(), 0.0, 1e-12);
+  }
+}
