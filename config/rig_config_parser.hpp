@@ -29,8 +29,8 @@ RigConfig default_sim_rig();
 // Cross-checks before anything moves; throws ConfigError (issues name the file they concern):
 // a sim rig with its own device list must simulate every recipe device (same bus+address) with the
 // same model (a wrong chip is simulated through who_am_i only); flip_axis needs a flip axis; every
-// stop (plus the approach overshoot) must lie within the table's max_travel_deg from home; with
-// flip_axis, the flip's targets (0° for a Z segment, 90° for a Y segment) and its overshoot past
+// stop (plus the approach overshoot) must lie within the table's max_travel_deg from home; flip_axis
+// cannot reach an X segment (it turns about the DUTs' x axis); with flip_axis, the flip's targets (0° for a Z segment, 90° for a Y segment) and its overshoot past
 // them against approach_direction must lie within the flip's max_travel_deg from home.
 void check_rig_against_recipe(const RigConfig& rig, const Recipe& recipe);
 

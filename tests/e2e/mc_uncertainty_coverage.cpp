@@ -20,6 +20,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
@@ -165,3 +166,78 @@ TEST_P(UncertaintyCoverage, TwoUCoversTheTruth95Percent) {
 
 INSTANTIATE_TEST_SUITE_P(Bandwidths, UncertaintyCoverage, ::testing::Values(5.0, 41.0),
                          [](const auto& info) { return std::to_string(int(info.param)) + "Hz"; });
+
+// Datasheet-size cross-axis terms (issue 9 item 4): the same 8 parts with all six C_ij at ±2 %
+// (the MPU-9250's datasheet cross-axis sensitivity), swept about Z, Y and X and fitted with the
+// nine-parameter model, the MPU-9250 behind its 5 Hz filter (correlated noise). The truths are
+// exact, not first order: the sim reads m = diag(s)·(I + C)·M·f + b, whose Gram matrix has row
+// lengths s_i·|row_i(I + C)| (the fitted scale) and cosines between the rows (the fitted
+// cross_axis), whatever M. At 2 % the first-order C_ij + C_ji is off by up to C² ≈ 4e-4, tens of u.
+TEST(UncertaintyCoverageCrossAxis, TwoUCoversTheTruthWithTwoPercentCrossTermsAndAnXSweep) {
+  auto recipe = config::load_recipe(e2e::fixture("recipes/eol_xyz.json"));
+  recipe.capture.bandwidth_hz = 5.0;
+  recipe.calibration.model = config::CalibrationModel::bias_scale_cross_yz;
+  config::RigConfig rig = config::default_sim_rig();
+  rig.sim.devices_from_recipe = false;
+  rig.sim.die_warmup_c = 0;  // as above: the u are the noise's
+  std::vector<Eigen::Matrix3d> sensing;
+  for (unsigned i = 0; i < recipe.devices.size(); ++i) {
+    auto d = sim::typical_device(recipe.devices[i], 1, i);
+    // ±2 % each, signs and sizes varied over the parts (|C_ij| from 1 to 2 %).
+    for (unsigned c = 0; c < 6; ++c)
+      d.cross_axis_pct[c] = ((c + i) % 2 ? 1.0 : -1.0) * (1.5 + 0.5 * std::sin(1.3 * double(c + 6 * i)));
+    Eigen::Matrix3d a = Eigen::Matrix3d::Identity();
+    const auto& c = d.cross_axis_pct;
+    a(0, 1) = c[0] / 100, a(0, 2) = c[1] / 100, a(1, 0) = c[2] / 100;
+    a(1, 2) = c[3] / 100, a(2, 0) = c[4] / 100, a(2, 1) = c[5] / 100;
+    sensing.push_back(Eigen::Vector3d(d.scale_factor[0], d.scale_factor[1], d.scale_factor[2]).asDiagonal() * a);
+    rig.sim.devices.push_back(d);
+  }
+  Table t;
+  std::map<std::string, double> known;
+  const int n_seeds = seeds();
+  const auto t0 = std::chrono::steady_clock::now();
+  const int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+  for (int s = 0; s < n_seeds; ++s) {
+    rig.sim.seed = 5000 + uint64_t(s);
+    const auto run = e2e::screen(recipe, rig, "mc-cross");
+    ASSERT_EQ(run.report.devices.size(), recipe.devices.size());
+    for (size_t i = 0; i < run.report.devices.size(); ++i) {
+      const auto& d = run.report.devices[i];
+      ASSERT_TRUE(d.analysed) << d.error;
+      ASSERT_TRUE(d.calibration && d.calibration->fit.fitted) << d.calibration->fit.reason;
+      const auto& fit = d.calibration->fit;
+      const std::string model = d.spec.model == config::ChipModel::mpu9250 ? "mpu9250" : "lsm9ds1";
+      const Eigen::Matrix3d& a = sensing[i];
+      for (int k = 0; k < 3; ++k) {
+        const std::string id = std::to_string(i) + "xyz"[k];
+        t["fit_bias " + model][id].push_back({fit.bias_mps2[k], fit.bias_u_mps2[k]});
+        t["fit_scale " + model][id].push_back({fit.scale_factor[k], fit.scale_u[k]});
+        t["fit_cross_axis " + model][id].push_back({fit.cross_axis[k], fit.cross_axis_u[k]});
+        known["b" + id] = rig.sim.devices[i].bias_mps2[k];
+        known["s" + id] = a.row(k).norm();
+        const auto ri = a.row(pairs[k][0]), rj = a.row(pairs[k][1]);
+        known["c" + id] = ri.dot(rj) / (ri.norm() * rj.norm());
+      }
+    }
+    std::filesystem::remove_all(run.dir);
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("Monte Carlo, %d seeds, ±2 %% cross terms, Z+Y+X sweeps, 9-parameter fit, 5 Hz (%.1f s wall, %.3f s per run):\n",
+              n_seeds, wall, wall / n_seeds);
+  for (const auto& [name, by_truth] : t) {
+    const char prefix = name.rfind("fit_bias", 0) == 0 ? 'b' : name.rfind("fit_scale", 0) == 0 ? 's' : 'c';
+    std::map<std::string, std::vector<Obs>> keyed;
+    for (const auto& [id, obs] : by_truth) keyed[std::string(1, prefix) + id] = obs;
+    const Coverage c = coverage(keyed, &known);
+    double mean_u = 0;
+    int nu = 0;
+    for (const auto& [id, obs] : by_truth)
+      for (const auto& o : obs) mean_u += o.u, ++nu;
+    std::printf("  %-30s 2u coverage %5.1f %% of %5d   rms (x - truth)/u %.3f   mean u %.3g\n", name.c_str(),
+                100 * c.frac(), c.n, c.rms_z, nu ? mean_u / nu : 0.0);
+    ASSERT_GT(c.n, 0) << name;
+    EXPECT_GE(c.frac(), 0.93) << name;
+    EXPECT_LE(c.frac(), 0.97) << name;
+  }
+}

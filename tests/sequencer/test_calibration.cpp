@@ -142,7 +142,7 @@ Eigen::Matrix3d one_plus_c(const std::array<double, 6>& c) {
 
 // Stops of a Z and a Y sweep read through m = A·f + b (+ Gaussian-ish noise from a seeded LCG).
 std::vector<SegmentResult> sweep_a(const Eigen::Matrix3d& a, const Eigen::Vector3d& b, double noise = 0,
-                                   uint64_t seed = 1) {
+                                   uint64_t seed = 1, std::vector<SweepAxis> axes = {SweepAxis::Z, SweepAxis::Y}) {
   std::vector<SegmentResult> segs;
   uint64_t x = seed * 6364136223846793005ull + 1442695040888963407ull;
   auto gauss = [&x] {
@@ -153,13 +153,15 @@ std::vector<SegmentResult> sweep_a(const Eigen::Matrix3d& a, const Eigen::Vector
     }
     return s - 6;
   };
-  for (auto ax : {SweepAxis::Z, SweepAxis::Y}) {
+  for (auto ax : axes) {
     SegmentResult seg;
     seg.axis = ax;
+    const config::SweepPlane plane = config::sweep_plane(ax);
     for (int i = 0; i < 24; ++i) {
       const double t = 15.0 * i * std::numbers::pi / 180;
-      const Eigen::Vector3d f =
-          ax == SweepAxis::Z ? Eigen::Vector3d(std::cos(t), std::sin(t), 0) : Eigen::Vector3d(std::cos(t), 0, std::sin(t));
+      Eigen::Vector3d f = Eigen::Vector3d::Zero();
+      f[plane.first] = std::cos(t);
+      f[plane.second] = std::sin(t);
       StopResult st;
       st.angle_deg = 15.0 * i;
       st.mean_mps2 = a * f * kG + b;
@@ -267,4 +269,100 @@ TEST(CalibrationCross, NeedsStopsOffTheAxes) {
   segs[1].stops.push_back(segs[1].stops[1]);
   const auto c = fit_calibration(segs, kG, config::CalibrationModel::bias_scale_cross);
   EXPECT_FALSE(c.fitted);
+}
+
+// The X sweep (gravity in the y–z plane) makes the y–z term observable: the nine-parameter fit
+// recovers all three cosines, and the row lengths as scale, exactly on noise-free stop means.
+TEST(CalibrationNine, RecoversAllThreeCosinesExactlyWithAnXSweep) {
+  const Eigen::Vector3d b(0.34, 0.288, 0.275), s(1.02, 0.985, 1.01);
+  const Eigen::Matrix3d a = s.asDiagonal() * one_plus_c({1.5, -0.8, 1.2, 2.0, -0.6, 1.1});
+  const std::vector<SweepAxis> zyx{SweepAxis::Z, SweepAxis::Y, SweepAxis::X};
+  const auto c = fit_calibration(sweep_a(a, b, 0, 1, zyx), kG, config::CalibrationModel::bias_scale_cross_yz);
+  ASSERT_TRUE(c.fitted) << c.reason;
+  EXPECT_EQ(c.model, config::CalibrationModel::bias_scale_cross_yz);
+  EXPECT_TRUE(c.unobservable.empty());
+  EXPECT_NEAR(c.cross_axis[0], cosine(a, 0, 1), 1e-9);
+  EXPECT_NEAR(c.cross_axis[1], cosine(a, 0, 2), 1e-9);
+  EXPECT_NEAR(c.cross_axis[2], cosine(a, 1, 2), 1e-9);  // ≈ C_yz + C_zy = 3.1 %
+  EXPECT_NEAR(c.cross_axis[2], 0.031, 5e-4);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(c.bias_mps2[k], b[k], 1e-9);
+    EXPECT_NEAR(c.scale_factor[k], a.row(k).norm(), 1e-9);
+  }
+  EXPECT_LT(c.residual_std_mps2, 1e-9);
+  // Every direction now, not only the swept planes: |calibrated f| = g anywhere on the sphere.
+  const Eigen::Vector3d f = Eigen::Vector3d(0.48, 0.6, 0.64) * kG;
+  EXPECT_NEAR(calibrated_g_norm(c, a * f + b), kG, 1e-9);
+  // Without the X sweep the same part's y–z term is refused and named unobservable.
+  const auto zy = fit_calibration(sweep_a(a, b), kG, config::CalibrationModel::bias_scale_cross_yz);
+  EXPECT_FALSE(zy.fitted);
+  EXPECT_NE(zy.reason.find("X sweep"), std::string::npos) << zy.reason;
+  EXPECT_EQ(zy.unobservable, (std::vector<std::string>{"cross_axis_yz"}));
+}
+
+TEST(CalibrationNine, NoisyNineParameterFitCoversTheTruth) {
+  const Eigen::Matrix3d a = Eigen::Vector3d(1.01, 0.99, 1.0).asDiagonal() * one_plus_c({2, -2, 2, -2, 2, 2});
+  const std::vector<SweepAxis> zyx{SweepAxis::Z, SweepAxis::Y, SweepAxis::X};
+  const auto c = fit_calibration(sweep_a(a, {0.1, 0.2, -0.3}, 0.002, 3, zyx), kG,
+                                 config::CalibrationModel::bias_scale_cross_yz);
+  ASSERT_TRUE(c.fitted) << c.reason;
+  const int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_GT(c.cross_axis_u[k], 0);
+    EXPECT_NEAR(c.cross_axis[k], cosine(a, pairs[k][0], pairs[k][1]), 4 * c.cross_axis_u[k]);
+    EXPECT_NEAR(c.scale_factor[k], a.row(k).norm(), 4 * c.scale_u[k]);
+  }
+}
+
+// "auto": the simplest observable model the F-test of the next larger one does not beat.
+TEST(CalibrationChoice, OrthogonalAxesGiveTheSixParameterModel) {
+  const Eigen::Matrix3d a = Eigen::Vector3d(1.01, 0.99, 1.0).asDiagonal() * Eigen::Matrix3d::Identity();
+  const std::vector<SweepAxis> zyx{SweepAxis::Z, SweepAxis::Y, SweepAxis::X};
+  int six = 0;
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    const auto c = fit_calibration(sweep_a(a, {0.1, 0.2, -0.3}, 0.002, seed, zyx), kG, config::CalibrationModel::automatic);
+    ASSERT_TRUE(c.fitted) << c.reason;
+    EXPECT_EQ(c.choice.requested, config::CalibrationModel::automatic);
+    ASSERT_EQ(c.choice.candidates.size(), 3u);
+    EXPECT_FALSE(c.choice.candidates[0].f);  // the simplest is compared with nothing
+    ASSERT_TRUE(c.choice.candidates[1].p_value);
+    six += c.model == config::CalibrationModel::bias_scale;
+    if (c.model == config::CalibrationModel::bias_scale)
+      EXPECT_NE(c.choice.reason.find("no more than noise would"), std::string::npos) << c.choice.reason;
+    // White noise, no model error: χ²/dof ≈ 1 for each candidate (here V is unknown: 0).
+  }
+  EXPECT_GE(six, 18);  // a 1 % test twice per fit: ≈ 2 % of fits take a larger model by chance
+}
+
+TEST(CalibrationChoice, CrossTermsGiveTheModelThatObservesThem) {
+  const Eigen::Matrix3d a = one_plus_c({2, -2, 2, -2, 2, 2});
+  // Z and Y: the eight-parameter model, the y–z term named unobservable.
+  auto c = fit_calibration(sweep_a(a, {0.1, 0.2, -0.3}, 0.002, 5), kG, config::CalibrationModel::automatic);
+  ASSERT_TRUE(c.fitted) << c.reason;
+  EXPECT_EQ(c.model, config::CalibrationModel::bias_scale_cross);
+  EXPECT_EQ(c.choice.candidates.size(), 2u);
+  EXPECT_EQ(c.unobservable, (std::vector<std::string>{"cross_axis_yz"}));
+  EXPECT_NE(c.choice.reason.find("bias+scale+cross: its 2 more terms"), std::string::npos) << c.choice.reason;
+  // With the X sweep: nine.
+  c = fit_calibration(sweep_a(a, {0.1, 0.2, -0.3}, 0.002, 5, {SweepAxis::Z, SweepAxis::Y, SweepAxis::X}), kG,
+                      config::CalibrationModel::automatic);
+  ASSERT_TRUE(c.fitted) << c.reason;
+  EXPECT_EQ(c.model, config::CalibrationModel::bias_scale_cross_yz);
+  EXPECT_TRUE(c.unobservable.empty());
+  // A y–z term alone (x–y, x–z zero): eight is not beaten over six, nine is, against six.
+  const Eigen::Matrix3d ayz = one_plus_c({0, 0, 0, 2, 0, 1});
+  c = fit_calibration(sweep_a(ayz, {0.1, 0.2, -0.3}, 0.002, 5, {SweepAxis::Z, SweepAxis::Y, SweepAxis::X}), kG,
+                      config::CalibrationModel::automatic);
+  ASSERT_TRUE(c.fitted) << c.reason;
+  EXPECT_EQ(c.model, config::CalibrationModel::bias_scale_cross_yz);
+  EXPECT_NE(c.choice.reason.find("over bias+scale "), std::string::npos) << c.choice.reason;
+}
+
+TEST(CalibrationChoice, FDistributionTail) {
+  // Table values: F(2, 40) 5 % point 3.232, 1 % point 5.179; F(1, 10) 5 % point 4.965.
+  EXPECT_NEAR(f_distribution_upper_tail(3.232, 2, 40), 0.05, 2e-4);
+  EXPECT_NEAR(f_distribution_upper_tail(5.179, 2, 40), 0.01, 1e-4);
+  EXPECT_NEAR(f_distribution_upper_tail(4.965, 1, 10), 0.05, 2e-4);
+  EXPECT_DOUBLE_EQ(f_distribution_upper_tail(0, 2, 40), 1.0);
+  EXPECT_LT(f_distribution_upper_tail(1e4, 2, 40), 1e-12);
 }
