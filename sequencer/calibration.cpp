@@ -208,6 +208,7 @@ Calibration fit_model(const Stops& d, double g, config::CalibrationModel model, 
   Eigen::MatrixXd cov = sigma2 * ainv;
   cand.rss = cost;
   cand.dof = static_cast<int>(dof);
+  cand.converged = true;
   if (v.minCoeff() > 0) {
     const Eigen::MatrixXd meat = e.J.transpose() * v.asDiagonal() * e.J;
     const double chi2_red = e.r.cwiseAbs2().cwiseQuotient(v).sum() / dof;
@@ -308,13 +309,15 @@ Calibration fit_calibration(const std::vector<SegmentResult>& segments, double g
   if (models.size() == 1) why += " this schedule observes";
   for (size_t k = 1; k < fits.size(); ++k) {
     const ModelCandidate &small = cands[chosen], &large = cands[k];
-    if (!large.fitted) continue;
-    if (!small.fitted) {  // nothing to compare against: take the one that fits
-      why = fmt::format("{} fitted and {} did not ({})", config::to_string(large.model), config::to_string(small.model),
+    if (!large.converged) continue;
+    if (!small.converged) {  // nothing to compare against: take the one that fits
+      why = fmt::format("{}: {} did not fit ({})", config::to_string(large.model), config::to_string(small.model),
                         small.reason);
       chosen = k;
       continue;
     }
+    // Both least squares converged (a fit too poorly determined to count as a calibration still
+    // has its residual: cross terms that the smaller model lacks make it just that).
     const int dp = config::parameter_count(large.model) - config::parameter_count(small.model);
     const double f = large.rss > 0 ? std::max(0.0, (small.rss - large.rss) / dp) / (large.rss / large.dof) : 0.0;
     const double pv = large.rss > 0 ? f_distribution_upper_tail(f, dp, large.dof) : 1.0;
@@ -325,6 +328,11 @@ Calibration fit_calibration(const std::vector<SegmentResult>& segments, double g
                         "p {} < {:g})",
                         config::to_string(large.model), dp, config::to_string(small.model), f, p_text(pv),
                         kModelChoiceAlpha);
+      chosen = k;
+    } else if (!small.fitted && large.fitted) {
+      why = fmt::format("{}: {} is no calibration ({}), though the F-test does not need the extra terms (F = {:.3g}, "
+                        "p {})",
+                        config::to_string(large.model), config::to_string(small.model), small.reason, f, p_text(pv));
       chosen = k;
     } else {
       why += fmt::format("; {} takes out no more than noise would (F = {:.3g}, p {} ≥ {:g})",

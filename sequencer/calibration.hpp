@@ -45,7 +45,8 @@ namespace tr::sequencer {
 struct ModelCandidate {
   config::CalibrationModel model = config::CalibrationModel::bias_scale;
   bool fitted = false;
-  std::string reason;   // why not fitted
+  bool converged = false;  // the least squares converged (rss, dof valid), fitted or poorly determined
+  std::string reason;      // why not fitted
   double chi2_dof = 0;  // Σ r²/V over dof (0 when the stops carry no spread)
   int dof = 0;          // stops − parameters
   double rss = 0;       // Σ r² [m²/s⁴]

@@ -92,7 +92,7 @@ json calibration_json(const CalibrationRecord& cr) {
   json cands = json::array();
   for (const auto& m : c.choice.candidates) {
     json cj = {{"model", config::to_string(m.model)}, {"fitted", m.fitted}, {"dof", m.dof}};
-    cj["chi2_dof"] = m.fitted && m.chi2_dof > 0 ? json(m.chi2_dof) : json(nullptr);
+    cj["chi2_dof"] = m.converged && m.chi2_dof > 0 ? json(m.chi2_dof) : json(nullptr);
     if (m.f) cj["f"] = *m.f;
     if (m.p_value) cj["p_value"] = *m.p_value;
     if (!m.reason.empty()) cj["reason"] = m.reason;

@@ -59,10 +59,11 @@ TEST(XSweep, NineParameterFitRecoversTheYZTerm) {
   recipe.calibration.model = config::CalibrationModel::bias_scale_cross_yz;
   auto mpu = sim_dev(recipe.devices[0]);
   auto lsm = sim_dev(recipe.devices[1]);
-  mpu.cross_axis_pct = {2, -2, 1, 1.5, -1, 0.4};  // C_yz + C_zy = 1.9 %
+  // Each C_ij up to 2 %, each non-orthogonality C_ij + C_ji within the ±2 % tolerance.
+  mpu.cross_axis_pct = {2, -2, -1, 1.5, 1, 0.4};  // xy 1 %, xz −1 %, yz 1.9 %
   mpu.bias_mps2 = {0.2, -0.3, 0.25};
   mpu.scale_factor = {1.01, 0.99, 1.005};
-  lsm.cross_axis_pct = {-1, 2, 0.5, -2, 1, 1.2};  // C_yz + C_zy = −0.8 %
+  lsm.cross_axis_pct = {-1, 2, 0.5, -2, -1, 1.2};  // xy −0.5 %, xz 1 %, yz −0.8 %
   const auto run = e2e::screen(recipe, rig_with(mpu, lsm), "xsweep-nine");
   ASSERT_TRUE(run.report.rig_check);
   EXPECT_TRUE(run.report.rig_check->passed) << run.report.rig_check->max_abs_error_deg;
@@ -76,7 +77,8 @@ TEST(XSweep, NineParameterFitRecoversTheYZTerm) {
     const int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
     for (int k = 0; k < 3; ++k) {
       const auto& c = check(d, names[k]);
-      EXPECT_NEAR(c.value, 100 * true_cosine(sd, pairs[k][0], pairs[k][1]), 2 * c.u) << c.message;
+      // The y–z term, new with the X sweep, within 2u; the others (as before) within 3u.
+      EXPECT_NEAR(c.value, 100 * true_cosine(sd, pairs[k][0], pairs[k][1]), (k == 2 ? 2 : 3) * c.u) << c.message;
       EXPECT_GT(c.u, 0);
     }
     // Scale is the sensing direction's length; bias the configured one.

@@ -335,7 +335,7 @@ TEST(CalibrationChoice, OrthogonalAxesGiveTheSixParameterModel) {
 }
 
 TEST(CalibrationChoice, CrossTermsGiveTheModelThatObservesThem) {
-  const Eigen::Matrix3d a = one_plus_c({2, -2, 2, -2, 2, 2});
+  const Eigen::Matrix3d a = one_plus_c({2, -2, 2, -2, 2, -1});  // y–z cosine ≈ −3 %
   // Z and Y: the eight-parameter model, the y–z term named unobservable.
   auto c = fit_calibration(sweep_a(a, {0.1, 0.2, -0.3}, 0.002, 5), kG, config::CalibrationModel::automatic);
   ASSERT_TRUE(c.fitted) << c.reason;

@@ -68,9 +68,21 @@ TEST(CaptureLog, MalformedFilesAreRejectedWithLineAndColumn) {
   EXPECT_THROW(read_capture(p.string()), std::runtime_error);
   {
     std::ofstream f(p);
+    f << "device,segment,angle_deg,t_s,ax_mps2,ay_mps2,az_mps2\ndut1,W,0,0,0,0,0\n";
+  }
+  try {
+    read_capture(p.string());
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(":2: column segment: expected \"Z\", \"Y\" or \"X\", found \"W\""),
+              std::string::npos)
+        << e.what();
+  }
+  {  // the third sweep's label is a segment like the others
+    std::ofstream f(p);
     f << "device,segment,angle_deg,t_s,ax_mps2,ay_mps2,az_mps2\ndut1,X,0,0,0,0,0\n";
   }
-  EXPECT_THROW(read_capture(p.string()), std::runtime_error);
+  EXPECT_EQ(read_capture(p.string())[0].segments[0].axis, config::SweepAxis::X);
   EXPECT_THROW(read_capture("/nonexistent/capture.csv"), std::runtime_error);
 }
 
