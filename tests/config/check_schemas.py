@@ -283,7 +283,7 @@ MUTATIONS = [  # (pointer that must get an issue, path to the parent, key, new v
     ("/devices/0/offsets_mps2", D0, "offsets_mps2", [1, 2]),
     ("/devices/0/offset_stops/1/angle_deg", D0 + ("offset_stops", 1), "angle_deg", None),
     ("/devices/0/range_g", D0, "range_g", None),
-    ("/devices/0/segments/0/axis", D0 + ("segments", 0), "axis", "X"),
+    ("/devices/0/segments/0/axis", D0 + ("segments", 0), "axis", "W"),
     ("/devices/0/segments/0/g_norm_corrected/std", D0 + ("segments", 0, "g_norm_corrected"), "std", None),
     ("/devices/0/segments/0/stops/0/samples", D0 + ("segments", 0, "stops", 0), "samples", 1.5),
     ("/devices/0/segments/0/stops/0/std_mps2", D0 + ("segments", 0, "stops", 0), "std_mps2", 0.1),
