@@ -324,10 +324,10 @@ Calibration fit_calibration(const std::vector<SegmentResult>& segments, double g
     cands[k].f = f;
     cands[k].p_value = pv;
     if (pv < kModelChoiceAlpha) {
-      why = fmt::format("{}: its {} more terms take out more of the residual than noise would, over {} (F = {:.4g}, "
+      why = fmt::format("{}: its {} more term{} take{} out more of the residual than noise would, over {} (F = {:.4g}, "
                         "p {} < {:g})",
-                        config::to_string(large.model), dp, config::to_string(small.model), f, p_text(pv),
-                        kModelChoiceAlpha);
+                        config::to_string(large.model), dp, dp == 1 ? "" : "s", dp == 1 ? "s" : "", config::to_string(small.model),
+                        f, p_text(pv), kModelChoiceAlpha);
       chosen = k;
     } else if (!small.fitted && large.fitted) {
       why = fmt::format("{}: {} is no calibration ({}), though the F-test does not need the extra terms (F = {:.3g}, "

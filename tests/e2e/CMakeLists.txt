@@ -10,7 +10,7 @@ target_compile_definitions(test_e2e PRIVATE TUMBLERIG_SOURCE_DIR="${PROJECT_SOUR
 add_dependencies(test_e2e tumblerig)
 gtest_discover_tests(test_e2e DISCOVERY_TIMEOUT 60 PROPERTIES LABELS e2e)
 
-# The Monte Carlo coverage of the reported uncertainties: 2 × 200 full screenings (≈ 1–2 min), in
+# The Monte Carlo coverage of the reported uncertainties: 3 × 200 full screenings (≈ 2–3 min), in
 # its own binary with the extra label `mc` (ctest -LE mc leaves it out of a quick run).
 add_executable(mc_uncertainty_coverage ${CMAKE_CURRENT_SOURCE_DIR}/mc_uncertainty_coverage.cpp)
 target_link_libraries(mc_uncertainty_coverage PRIVATE tr_station tr_config GTest::gtest GTest::gtest_main)

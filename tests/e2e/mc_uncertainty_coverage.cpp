@@ -1,4 +1,6 @@
-// Monte Carlo coverage of the reported uncertainties (ctest labels e2e and mc; ≈ 1–2 min).
+// Monte Carlo coverage of the reported uncertainties (ctest labels e2e and mc; ≈ 2–3 min).
+// Two suites: the default screening at two bandwidths (below), and the cross-axis case at the end
+// of the file (±2 % cross terms, Z + Y + X sweeps, nine-parameter fit).
 //
 // The default 8-DUT screening (4 MPU-9250, 4 LSM9DS1, 2 × 24 stops of 500 samples at 100 Hz) with
 // the same parts every run and only the noise seed changed, 200 seeds, at two filter settings:
