@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "config/gravity.hpp"
 #include "config/recipe_parser.hpp"
 #include "test_helpers.hpp"
@@ -448,6 +450,41 @@ TEST(RecipeParser, NineParameterModelIsRefusedAsUnobservable) {
   EXPECT_EQ(issues_of([&] { parse_recipe(j, "r.json"); })[0].first, "/calibration/model");
   j["calibration"] = {{"modle", "bias+scale"}};
   EXPECT_EQ(issues_of([&] { parse_recipe(j, "r.json"); })[0].second, "unknown key; did you mean \"model\"?");
+}
+
+// With an X sweep (gravity in the y–z plane) the y–z term is observable and the nine-parameter
+// model allowed; it still needs stops between the axes in every sweep. "auto" parses as itself.
+TEST(RecipeParser, NineParameterModelNeedsAnXSweep) {
+  json j = small_recipe();
+  j["segments"] = {{{"axis", "Z"}, {"angles_deg", fifteen_degree_stops()}},
+                   {{"axis", "Y"}, {"angles_deg", fifteen_degree_stops()}},
+                   {{"axis", "X"}, {"angles_deg", fifteen_degree_stops()}}};
+  j["calibration"] = {{"model", "bias+scale+cross+yz"}};
+  auto r = parse_recipe(j, "r.json");
+  EXPECT_EQ(r.calibration.model, CalibrationModel::bias_scale_cross_yz);
+  ASSERT_EQ(r.segments.size(), 3u);
+  EXPECT_EQ(r.segments[2].axis, SweepAxis::X);
+  j["calibration"] = {{"model", "auto"}};
+  EXPECT_EQ(parse_recipe(j, "r.json").calibration.model, CalibrationModel::automatic);
+  // An X sweep at multiples of 90° only: no stop puts gravity between y and z.
+  j["segments"][2]["angles_deg"] = {0, 90, 180, 270};
+  j["calibration"] = {{"model", "bias+scale+cross+yz"}};
+  auto issues = issues_of([&] { parse_recipe(j, "r.json"); });
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_NE(issues[0].second.find("the X sweep has no stop at least 10° from every multiple of 90° (the y–z term"),
+            std::string::npos)
+      << issues[0].second;
+  // An offset stop may name the X segment; a fourth segment is one too many.
+  j["offset_stops"] = {{"y", {{"segment", "X"}, {"angle_deg", 0}}}};
+  j["calibration"] = {{"model", "auto"}};
+  r = parse_recipe(j, "r.json");
+  ASSERT_TRUE(r.offset_stops[1]);
+  EXPECT_EQ(r.offset_stops[1]->segment, SweepAxis::X);
+  j["segments"].push_back({{"axis", "Z"}, {"angles_deg", {0, 90}}});
+  issues = issues_of([&] { parse_recipe(j, "r.json"); });
+  std::set<std::string> where;
+  for (const auto& i : issues) where.insert(i.first);
+  EXPECT_TRUE(where.count("/segments/3/axis")) << issues.size();  // Z already swept
 }
 
 TEST(RecipeParser, CrossTermModelNeedsStopsBetweenTheAxes) {

@@ -41,6 +41,10 @@ TEST(RemountChangeover, DisablesTheMotorBeforeAskingThenRehomes) {
   co->prepare(SweepAxis::Z);
   ASSERT_EQ(op.instructions().size(), 2u);
   EXPECT_THAT(op.instructions()[1], HasSubstr("DUTs' Z axis"));
+  co->prepare(SweepAxis::X);  // the third sweep: one more remount, same seam
+  ASSERT_EQ(op.instructions().size(), 3u);
+  EXPECT_EQ(op.instructions()[2],
+            "Remount the fixture with the DUTs' X axis along the rotation axis (table motor is off)");
   EXPECT_EQ(r.model->steps_while_disabled(), 0);
 }
 
@@ -90,6 +94,16 @@ TEST(FlipChangeover, WithoutHomeLineUsesThePowerUpPositionAsZ) {
   co->prepare(SweepAxis::Y);
   EXPECT_DOUBLE_EQ(flip->angle_deg(), 90);
   EXPECT_NEAR(r.true_angle(), 90, 1e-9);
+}
+
+// Turning about the DUTs' x axis never puts x on the rotation axis.
+TEST(FlipChangeover, CannotReachTheXOrientation) {
+  test::SimAxisRig r(false);
+  r.world.initial_angle_deg = 0;
+  auto flip = r.make_table();
+  auto co = rig::make_flip_changeover(*flip);
+  EXPECT_THROW(co->prepare(SweepAxis::X), rig::RigFault);
+  EXPECT_DOUBLE_EQ(flip->angle_deg(), 0);  // nothing moved
 }
 
 TEST(ConsoleOperator, EnterConfirmsEofAndAbortRefuse) {
