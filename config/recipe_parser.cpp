@@ -160,6 +160,11 @@ void check_calibration_model(const json& j, Issues& issues, Recipe& recipe) {
   if (!z || !y) {
     if (has_yz_term(model))
       issues.add(ptr, name + " (9 parameters) cannot be determined without a Z, a Y and an X sweep of at least 3 stops each");
+    // An X sweep with one of Z and Y determines bias and scale but not both x terms: the default
+    // falls back as on a schedule without off-axis stops. One plane only: no fit at all, and the
+    // report says why.
+    else if (!written && x && (z || y))
+      recipe.calibration.model = CalibrationModel::bias_scale;
     return;  // the 8-parameter fit is refused with its reason in the report
   }
   std::vector<std::string> why;

@@ -474,6 +474,13 @@ TEST(RecipeParser, NineParameterModelNeedsAnXSweep) {
   EXPECT_NE(issues[0].second.find("the X sweep has no stop at least 10° from every multiple of 90° (the y–z term"),
             std::string::npos)
       << issues[0].second;
+  // Z and X only: bias and scale determined, not the x–z term: the default falls back to six.
+  {
+    json zx = small_recipe();
+    zx["segments"] = {{{"axis", "Z"}, {"angles_deg", fifteen_degree_stops()}},
+                      {{"axis", "X"}, {"angles_deg", fifteen_degree_stops()}}};
+    EXPECT_EQ(parse_recipe(zx, "r.json").calibration.model, CalibrationModel::bias_scale);
+  }
   // An offset stop may name the X segment; a fourth segment is one too many.
   j["offset_stops"] = {{"y", {{"segment", "X"}, {"angle_deg", 0}}}};
   j["calibration"] = {{"model", "auto"}};
