@@ -169,3 +169,29 @@ TEST(XSweep, FlipAxisRigRefusesAnXSegment) {
     EXPECT_NE(std::string(e.what()).find("flip"), std::string::npos) << e.what();
   }
 }
+
+// The demo fixture end to end through the CLI: validate, run on the built-in rig, analyze its capture.
+TEST(XSweep, EolXyzFixtureValidatesRunsAndAnalyzes) {
+  const auto dir = e2e::fresh_dir("xsweep-cli");
+  const std::string recipe = e2e::fixture("recipes/eol_xyz.json");
+  const auto v = e2e::run_cli("validate " + e2e::q(recipe));
+  EXPECT_EQ(v.code, 0) << v.out;
+  EXPECT_NE(v.out.find("8 devices, 3 segments, 72 stops"), std::string::npos) << v.out;
+  const auto r = e2e::run_cli("run " + e2e::q(recipe) + " --out " + e2e::q((dir / "run").string()) + " -q");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("X: |g| std"), std::string::npos) << r.out;
+  const auto j = e2e::read_json(dir / "run" / "report.json");
+  ASSERT_EQ(j["devices"].size(), 8u);
+  for (const auto& d : j["devices"]) {
+    EXPECT_EQ(d["segments"].size(), 3u);
+    EXPECT_EQ(d["segments"][2]["axis"], "X");
+    EXPECT_EQ(d["calibration"]["model_choice"]["requested"], "auto");
+    EXPECT_TRUE(d["calibration"]["unobservable"].empty());
+  }
+  const auto a = e2e::run_cli("analyze " + e2e::q((dir / "run" / "capture.csv").string()) + " --recipe " +
+                              e2e::q(recipe) + " --out " + e2e::q((dir / "analyze").string()) + " -q");
+  EXPECT_EQ(a.code, 0) << a.out;
+  const auto ja = e2e::read_json(dir / "analyze" / "report.json");
+  for (size_t i = 0; i < 8; ++i)
+    EXPECT_EQ(ja["devices"][i]["calibration"]["model"], j["devices"][i]["calibration"]["model"]) << i;
+}
