@@ -59,9 +59,12 @@ std::optional<config::SweepAxis> to_axis(std::string_view cell) {
   return std::nullopt;
 }
 
+// "\"Z\", \"Y\" or \"X\"": the segment labels capture.csv may hold, from their one definition.
 std::string axis_choices() {
+  const auto all = config::spellings(config::SweepAxis{});
   std::string s;
-  for (const auto& sp : config::spellings(config::SweepAxis{})) s += (s.empty() ? "\"" : " or \"") + std::string(sp.text) + "\"";
+  for (std::size_t i = 0; i < all.size(); ++i)
+    s += (i == 0 ? "\"" : i + 1 == all.size() ? " or \"" : ", \"") + std::string(all[i].text) + "\"";
   return s;
 }
 
