@@ -17,6 +17,7 @@
 #include "sequencer/junit.hpp"
 #include "sequencer/recorded_analysis.hpp"
 #include "sequencer/report.hpp"
+#include "sequencer/run_folder.hpp"
 #include "sequencer/screening.hpp"
 #include "station/build_station.hpp"
 
@@ -39,25 +40,46 @@ Inputs load_inputs(const Options& o) {
   return in;
 }
 
+// A new folder under ./runs/, created exclusively (sequencer/run_folder.hpp): two runs started in
+// the same second get two folders.
 std::string new_run_dir(const std::string& recipe_name) {
   char stamp[32];
   const std::time_t now = std::time(nullptr);
   std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
-  std::string base = "runs/" + std::string(stamp) + "-" + (recipe_name.empty() ? "run" : recipe_name);
-  std::string dir = base;
-  for (int i = 2; fs::exists(dir); ++i) dir = base + "-" + std::to_string(i);
-  return dir;
+  return sequencer::create_new_folder("runs/" + std::string(stamp) + "-" + (recipe_name.empty() ? "run" : recipe_name));
 }
 
-// The output folder: --out, else a new folder under ./runs/ (never overwriting an earlier run's
-// report). "" when it exists and the outputs can be written there, else what is wrong; checked
-// before anything moves.
-std::string make_output_dir(const Options& o, const std::string& default_name, std::string& dir) {
-  dir = o.out.empty() ? new_run_dir(default_name) : o.out;
+// The output folder: --out, else a new folder under ./runs/. "" when it exists and the outputs
+// can be written there without touching an earlier run's (with --overwrite those are moved aside
+// first), else what is wrong; checked before anything moves.
+std::string make_output_dir(const Options& o, const std::string& default_name, const std::vector<std::string>& outputs,
+                            std::string& dir) {
+  if (o.out.empty()) {
+    try {
+      dir = new_run_dir(default_name);
+    } catch (const std::exception& e) {
+      return e.what();
+    }
+    return sequencer::prepare_output_dir(dir, outputs, false);
+  }
+  dir = o.out;
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) return "cannot create output folder " + dir + ": " + ec.message();
-  return sequencer::check_output_dir(dir);
+  std::string aside;
+  const std::string why = sequencer::prepare_output_dir(dir, outputs, o.overwrite, &aside);
+  if (why.empty() && !aside.empty()) spdlog::warn("--overwrite: the earlier outputs in {} were moved to {}", dir, aside);
+  return why;
+}
+
+// stdout may be a pipe whose reader has gone (`tumblerig run … | head -1`): the run's files and
+// exit code are what count, so a failed write to stdout is not an error.
+template <class Print>
+void to_stdout(Print&& print) {
+  try {
+    print();
+  } catch (const std::exception&) {
+  }
 }
 
 // The outputs asked for on the command line besides the run folder's own files.
@@ -149,7 +171,7 @@ int cmd_run(const Options& o) {
     return kExitInvalidInput;
   }
   std::string dir;
-  if (const std::string why = make_output_dir(o, in.recipe.name, dir); !why.empty()) {
+  if (const std::string why = make_output_dir(o, in.recipe.name, sequencer::kRunOutputs, dir); !why.empty()) {
     std::cerr << why << "\nnothing was moved.\n";
     return kExitInvalidInput;
   }
@@ -172,11 +194,11 @@ int cmd_run(const Options& o) {
     r.outcome = sequencer::Outcome::error;
     r.error = std::string("station: ") + e.what() + "; nothing was moved";
     deliver(r, dir, o);
-    print_run_verdicts(r);
+    to_stdout([&] { print_run_verdicts(r); });
     return sequencer::exit_code(r);
   }
   const auto r = sequencer::run_screening(in.recipe, *station, opt);
-  print_run_verdicts(r);
+  to_stdout([&] { print_run_verdicts(r); });
   return sequencer::exit_code(r);
 }
 
@@ -191,13 +213,14 @@ int cmd_analyze(const Options& o) {
     return kExitInvalidInput;
   }
   std::string dir;
-  if (const std::string why = make_output_dir(o, recipe.name + "-analysis", dir); !why.empty()) {
+  if (const std::string why = make_output_dir(o, recipe.name + "-analysis", sequencer::kAnalysisOutputs, dir);
+      !why.empty()) {
     std::cerr << why << '\n';
     return kExitInvalidInput;
   }
   auto r = sequencer::analyse_recorded(recipe, recorded, o.capture);
   deliver(r, dir, o);
-  print_analysis_verdicts(r);
+  to_stdout([&] { print_analysis_verdicts(r); });
   return sequencer::exit_code(r);
 }
 

@@ -10,6 +10,7 @@ struct Options {
   double jog_deg = 0;
   std::string junit;  // also write the verdicts as JUnit XML here
   bool quiet = false, write_offsets = false;
+  bool overwrite = false;  // --out: move an earlier run's outputs aside instead of refusing
   // limits: uniform in-spec parts per model, the false-reject rate the proposal is made at, the draw
   int parts = 500;
   double false_reject = 0.001;

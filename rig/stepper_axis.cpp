@@ -8,6 +8,8 @@
 
 #include <spdlog/fmt/fmt.h>
 
+#include "hal/crash_point.hpp"
+
 #include "config/rig_config_parser.hpp"
 
 namespace tr::rig {
@@ -184,6 +186,7 @@ long long StepperAxis::execute(const StepPlan& plan, const StopPredicate& stop) 
     clock_.sleep_until(t_high + step_high_);
     step_->set(false);
     earliest_rise = clock_.now() + step_high_;
+    hal::crash_point(homed_ ? hal::CrashPhase::move : hal::CrashPhase::homing);  // the kill test's seam
     if (abort_ && abort_->load(std::memory_order_relaxed)) {
       aborted = true;
       break;

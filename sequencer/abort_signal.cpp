@@ -14,8 +14,9 @@ const std::atomic<bool>& install_abort_signals() {
   struct sigaction sa {};
   sa.sa_handler = on_abort_signal;
   sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  // SIGHUP (the terminal closed) and SIGPIPE (stdout's reader went away: `run … | head -1`) would
+  // otherwise kill the process on the spot, motor energised and no report written.
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) sigaction(sig, &sa, nullptr);
   return g_abort;
 }
 

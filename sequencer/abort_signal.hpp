@@ -1,6 +1,8 @@
 #pragma once
-// SIGINT/SIGTERM end a run deliberately: the handler only sets a flag; the sequencer checks it
-// between samples and stops, de-energises the motor and writes the partial report (ABORTED).
+// SIGINT, SIGTERM, SIGHUP and SIGPIPE end a run deliberately: the handler only sets a flag; the
+// sequencer checks it between samples and stops, de-energises the motor and writes the partial
+// report (ABORTED, exit 130 whichever the signal). With SIGPIPE handled, a write to a closed pipe
+// fails with EPIPE instead of killing the process; the CLI tolerates that on stdout.
 #include <atomic>
 
 namespace tr::sequencer {

@@ -1,6 +1,9 @@
 #pragma once
 // capture.csv as a sink: created when the run starts (no capture file, no run), a block of rows
-// per DUT and stop as they are captured, flushed after every stop.
+// per DUT and stop as they are captured, written to the OS after every stop. At the end it is
+// synced and closed, and the record names what it holds (rows, bytes, hash): it closes before
+// report.json is written, so the report describes the capture as it stays on disk.
+#include <filesystem>
 #include <optional>
 #include <string>
 
@@ -18,7 +21,22 @@ class CaptureCsvSink : public RecordSink {
     writer_->append(s.device.spec.id, s.segment, s.angle_deg, s.t, s.a_mps2);
   }
   void stop_done() override { writer_->flush(); }
-  void run_finished(RunRecord&) override {}
+  void run_finished(RunRecord& r) override {
+    if (!writer_) return;  // never created: no capture to name
+    // Rows that were queued but never written (a write failed) are not in the file: the stats
+    // are those of the file before close() and after it alike.
+    auto describe = [&] {
+      r.capture = writer_->stats();
+      r.capture->file = std::filesystem::path(path_).filename().string();
+    };
+    try {
+      writer_->close();
+    } catch (...) {
+      describe();
+      throw;
+    }
+    describe();
+  }
 
  private:
   std::string path_;

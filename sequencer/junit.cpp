@@ -1,12 +1,12 @@
 #include "sequencer/junit.hpp"
 
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
 #include <spdlog/fmt/fmt.h>
 
 #include "hal/i2c.hpp"
+#include "sequencer/whole_file.hpp"
 
 namespace tr::sequencer {
 
@@ -79,10 +79,7 @@ std::string to_junit_xml(const RunRecord& r) {
 }
 
 void write_junit(const RunRecord& r, const std::string& path) {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error("cannot write " + path);
-  f << to_junit_xml(r);
-  if (!f.flush()) throw std::runtime_error("cannot write " + path);
+  write_whole_file(path, to_junit_xml(r), Replace::allowed);  // never half a file for CI to parse
 }
 
 std::unique_ptr<RecordSink> junit_sink(const std::string& path) {

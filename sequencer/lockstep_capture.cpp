@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "hal/crash_point.hpp"
+
 namespace tr::sequencer {
 
 namespace {
@@ -30,6 +32,7 @@ Slot* next_due(hal::Clock& clock, std::vector<Slot>& slots, const std::atomic<bo
     if (!s.done && (!next || s.due < next->due)) next = &s;
   if (!next) return nullptr;
   if (aborted(abort)) throw Aborted();
+  hal::crash_point(hal::CrashPhase::capture);  // the kill test's seam
   clock.sleep_until(next->due);
   return next;
 }

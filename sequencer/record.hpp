@@ -140,6 +140,15 @@ struct GravityRecord {
   std::optional<config::Site> site;  // with source somigliana
 };
 
+// What capture.csv holds, as its writer counted it (run only). report.json carries it, so a reader
+// can tell that the report belongs to the capture beside it: same rows, bytes and hash.
+struct CaptureFileStats {
+  std::string file;      // the capture's name in the run folder
+  long long rows = 0;    // data rows, the header not counted
+  long long bytes = 0;   // the file's size
+  uint64_t fnv1a64 = 0;  // FNV-1a 64 of the file's bytes (a check against mix-ups, not a signature)
+};
+
 struct RunRecord {
   std::string recipe_name, recipe_file;
   std::string rig_kind, station;
@@ -151,6 +160,7 @@ struct RunRecord {
   std::vector<DeviceRecord> devices;
   std::optional<MotionRecord> motion;       // none without a rig (analyze, a station that failed to build)
   std::optional<RigCheckRecord> rig_check;  // when at least one DUT was analysed
+  std::optional<CaptureFileStats> capture;  // the run's capture.csv (none in analyze)
 
   // Where the outputs went (not part of the record's content).
   std::string written_to;                  // report.json, or its fallback

@@ -1,5 +1,6 @@
 #include "sequencer/record_json.hpp"
 
+#include <cstdio>
 #include <map>
 
 #include "hal/i2c.hpp"
@@ -267,6 +268,11 @@ json to_json(const RunRecord& r) {
   j["timing"] = {{"rig_s", r.rig_s}, {"wall_s", r.wall_s}};
   j["motion"] = motion_json(r.motion);
   if (r.rig_check) j["rig_check"] = rig_check_json(*r.rig_check);
+  if (r.capture) {
+    char hash[17];
+    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(r.capture->fnv1a64));
+    j["capture"] = {{"file", r.capture->file}, {"rows", r.capture->rows}, {"bytes", r.capture->bytes}, {"fnv1a64", hash}};
+  }
   j["summary"] = summary_json(r.devices);
   j["devices"] = json::array();
   for (const auto& d : r.devices) j["devices"].push_back(device_json(d));

@@ -1,25 +1,17 @@
 #include "sequencer/report.hpp"
 
 #include <cstdio>
-#include <fstream>
 #include <stdexcept>
 
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include "sequencer/record_json.hpp"
+#include "sequencer/whole_file.hpp"
 
 namespace tr::sequencer {
 
 void write_report(const RunRecord& r, const std::string& path) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp);
-    if (!f) throw std::runtime_error("cannot write " + tmp);
-    f << to_json(r).dump(2) << '\n';
-    if (!f.flush()) throw std::runtime_error("cannot write " + tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp + " to " + path);
+  write_whole_file(path, to_json(r).dump(2) + "\n", Replace::never);
 }
 
 std::string write_report_or_say_why(RunRecord& r, const std::string& path) {
@@ -28,7 +20,6 @@ std::string write_report_or_say_why(RunRecord& r, const std::string& path) {
     r.written_to = path;
     return path;
   } catch (const std::exception& e) {
-    std::remove((path + ".tmp").c_str());
     // ERROR: the record is not where line software looks for it (an abort stays an abort).
     if (r.outcome != Outcome::aborted) r.outcome = Outcome::error;
     const std::string before = r.error;
@@ -55,21 +46,6 @@ std::string write_report_or_say_why(RunRecord& r, const std::string& path) {
 
 std::unique_ptr<RecordSink> report_json_sink(const std::string& path) {
   return std::make_unique<FileSink>("report.json", path, [](RunRecord& r, const std::string& p) { write_report_or_say_why(r, p); });
-}
-
-std::string check_output_dir(const std::string& dir) {
-  const std::string probe = dir + "/.tumblerig-write-test";
-  std::FILE* f = std::fopen(probe.c_str(), "w");
-  if (!f) return "cannot write into the output folder " + dir;
-  std::fclose(f);
-  std::remove(probe.c_str());
-  for (const char* name : {"report.json", "capture.csv"}) {
-    struct stat st {};
-    const std::string p = dir + "/" + name;
-    if (::stat(p.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
-      return p + " exists and is not a file; it cannot be written";
-  }
-  return "";
 }
 
 }  // namespace tr::sequencer

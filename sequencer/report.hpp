@@ -9,7 +9,8 @@
 
 namespace tr::sequencer {
 
-// Written to a temporary file and renamed, so a reader never sees half a report.
+// Written to a temporary file and moved into place (whole_file.hpp), so a reader never sees half a
+// report; never over an existing report.json (that is another run's verdict).
 void write_report(const RunRecord& r, const std::string& path);
 
 // Writes the report; when that fails, writes it to a fallback file in the temporary folder instead,
@@ -19,9 +20,5 @@ std::string write_report_or_say_why(RunRecord& r, const std::string& path);
 
 // report.json at `path`, with the fallback above.
 std::unique_ptr<RecordSink> report_json_sink(const std::string& path);
-
-// "" when `dir` exists, files can be created in it, and report.json / capture.csv are not in the
-// way (e.g. folders of that name); else what is wrong. Checked before a run moves anything.
-std::string check_output_dir(const std::string& dir);
 
 }  // namespace tr::sequencer

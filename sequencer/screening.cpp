@@ -53,8 +53,9 @@ class Screening {
       d.driver = dut.driver.get();
       duts_.push_back(std::move(d));
     }
-    sinks_.own(report_json_sink(opt.out_dir + "/report.json"));
+    // capture.csv closes first: report.json then names the capture as it stays on disk.
     sinks_.own(std::make_unique<CaptureCsvSink>(opt.out_dir + "/capture.csv"));
+    sinks_.own(report_json_sink(opt.out_dir + "/report.json"));
     for (auto* s : opt.sinks) sinks_.add(*s);
   }
 

@@ -52,7 +52,8 @@ class FileSink : public RecordSink {
   Write write_;
 };
 
-// The sinks of one run, in order: report.json first, so later sinks see where it went.
+// The sinks of one run, in order: capture.csv (closed and described in the record), report.json (so
+// later sinks see where it went), then the rest.
 class Sinks {
  public:
   void add(RecordSink& s) { sinks_.push_back(&s); }

@@ -8,6 +8,7 @@
 
 #include "sequencer/exit_codes.hpp"
 #include "sequencer/report.hpp"
+#include "sequencer/run_folder.hpp"
 
 using namespace tr;
 using namespace tr::sequencer;
@@ -49,13 +50,15 @@ TEST(Report, AReportThatCannotGoWhereItBelongsGoesToAFreshTempFile) {
   std::filesystem::remove(w2);
 }
 
-TEST(Report, CheckOutputDirFindsFoldersInTheWay) {
+TEST(Report, PrepareOutputDirFindsOutputsInTheWay) {
   const auto d = std::filesystem::temp_directory_path() / ("tumblerig-outdir-" + std::to_string(::getpid()));
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
-  EXPECT_EQ(check_output_dir(d.string()), "");
+  EXPECT_EQ(prepare_output_dir(d.string(), kRunOutputs, false), "");
   std::filesystem::create_directories(d / "capture.csv");
-  EXPECT_NE(check_output_dir(d.string()).find("capture.csv exists and is not a file"), std::string::npos);
-  EXPECT_NE(check_output_dir("/nonexistent-folder").find("cannot write into the output folder"), std::string::npos);
+  EXPECT_NE(prepare_output_dir(d.string(), kRunOutputs, false).find("capture.csv exists and is not a file"),
+            std::string::npos);
+  EXPECT_NE(prepare_output_dir("/nonexistent-folder", kRunOutputs, false).find("cannot write into the output folder"),
+            std::string::npos);
   std::filesystem::remove_all(d);
 }
