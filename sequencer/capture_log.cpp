@@ -26,7 +26,6 @@ CaptureWriter::CaptureWriter(const std::string& path) : path_(path) {
   if (fd_ < 0) throw std::runtime_error("cannot create " + path + ": " + std::strerror(errno));
   stats_.fnv1a64 = fnv1a64(nullptr, 0);
   pending_ = std::string(kCaptureHeader) + "\n";
-  pending_rows_ = -1;  // the header is no data row
   flush();
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <stdexcept>
 
 #include <spdlog/spdlog.h>
@@ -12,6 +13,7 @@
 #include "sequencer/offset_registers.hpp"
 #include "sequencer/progress.hpp"
 #include "sequencer/report.hpp"
+#include "sequencer/run_folder.hpp"
 #include "sequencer/stillness.hpp"
 
 namespace tr::sequencer {
@@ -85,6 +87,8 @@ class Screening {
   // say why not.
   bool measure() {
     try {
+      if (opt_.replace_outputs)  // never a stale report beside this run's capture
+        for (const auto& name : kRunOutputs) std::remove((opt_.out_dir + "/" + name).c_str());
       sinks_.run_started(rec_);  // before anything moves: no capture file, no run
       prepare();
       home();

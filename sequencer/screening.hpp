@@ -18,7 +18,12 @@
 namespace tr::sequencer {
 
 struct RunOptions {
-  std::string out_dir;  // must exist: report.json and capture.csv are written here
+  // Must exist: report.json and capture.csv are written here, and must not be there yet (the CLI
+  // refuses such a folder or moves them aside first, sequencer/run_folder.hpp) ...
+  std::string out_dir;
+  // ... unless the caller reuses one scratch folder for many runs (benchmarks, populations): then
+  // an earlier run's report.json and capture.csv are removed before this run creates its own.
+  bool replace_outputs = false;
   std::vector<RecordSink*> sinks;  // further outputs (JUnit XML, ...), after report.json and capture.csv
   std::optional<CaptureMode> capture_mode;  // overrides the recipe's capture.mode
   const std::atomic<bool>* abort = nullptr;  // set by SIGINT/SIGTERM: the run ends ABORTED

@@ -77,6 +77,7 @@ PopulationResult screen_population(const config::Recipe& recipe, const std::vect
     if (in_run.empty()) break;  // parts of a model the recipe has no socket for
     sequencer::RunOptions opt;
     opt.out_dir = out_dir;
+    opt.replace_outputs = true;  // one scratch folder for every run
     opt.progress = false;
     auto st = build_station(rig, r);
     auto rec = sequencer::run_screening(r, st, opt);

@@ -17,3 +17,9 @@ target_compile_definitions(tumblerig_population PRIVATE TUMBLERIG_SOURCE_DIR="${
 add_executable(tumblerig_screening_power screening_power.cpp)
 target_link_libraries(tumblerig_screening_power PRIVATE tr_station tr_config tr_sensors)
 target_compile_definitions(tumblerig_screening_power PRIVATE TUMBLERIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The all-day soak: N screenings in one process; RSS and fds must stay flat, every report valid and
+# every capture re-analysing to the same verdicts (README, "Soak").
+add_executable(tumblerig_soak soak.cpp)
+target_link_libraries(tumblerig_soak PRIVATE tr_station tr_config)
+target_compile_definitions(tumblerig_soak PRIVATE TUMBLERIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
     for (int r = 0; r < repeat; ++r) {
       sequencer::RunOptions opt;
       opt.out_dir = out.string();
+      opt.replace_outputs = true;  // one scratch folder for every run
       opt.progress = false;
       opt.capture_mode = mode;
       const auto t0 = std::chrono::steady_clock::now();

@@ -1,19 +1,26 @@
 #pragma once
 // Shared helpers of the end-to-end tests: fixtures by name, temporary run folders, running the
 // real screening on the simulated rig.
+#include <algorithm>
 #include <array>
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
+#include <sys/resource.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include "config/recipe_parser.hpp"
 #include "config/rig_config_parser.hpp"
+#include "sequencer/capture_log.hpp"
 #include "sequencer/screening.hpp"
 #include "station/build_station.hpp"
 
@@ -104,6 +111,102 @@ inline Run screen(const tr::config::Recipe& recipe, const tr::config::RigConfig&
   auto st = tr::station::build_station(rig, recipe);
   r.report = tr::sequencer::run_screening(recipe, st, opt);
   return r;
+}
+
+// A tumblerig process of our own (fork + exec), for tests that signal or kill it, give it an
+// environment, a working folder, stdout to a file or a file-size limit (a "full disk").
+struct Spawn {
+  std::vector<std::string> args;               // after the binary
+  std::vector<std::string> env;                // NAME=VALUE, added
+  std::string cwd;                             // "" = ours
+  std::string out_file = "/dev/null";          // stdout and stderr
+  long long fsize_limit = -1;                  // RLIMIT_FSIZE in bytes (SIGXFSZ ignored: writes fail EFBIG)
+};
+
+inline pid_t spawn(const Spawn& s) {
+  std::vector<std::string> argv_s;
+  const std::string launcher = TUMBLERIG_LAUNCHER;
+  if (!launcher.empty()) argv_s.push_back(launcher);
+  argv_s.push_back(TUMBLERIG_BINARY);
+  argv_s.insert(argv_s.end(), s.args.begin(), s.args.end());
+  const pid_t pid = fork();
+  if (pid != 0) return pid;
+  if (!s.cwd.empty() && chdir(s.cwd.c_str()) != 0) _exit(126);
+  FILE* out = std::freopen(s.out_file.c_str(), "w", stdout);
+  if (!out || dup2(fileno(stdout), 2) < 0) _exit(126);
+  for (const auto& e : s.env) putenv(const_cast<char*>(e.c_str()));
+  if (s.fsize_limit >= 0) {
+    std::signal(SIGXFSZ, SIG_IGN);  // survives exec: a write past the limit fails instead of killing
+    const rlimit lim{static_cast<rlim_t>(s.fsize_limit), static_cast<rlim_t>(s.fsize_limit)};
+    setrlimit(RLIMIT_FSIZE, &lim);
+  }
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  execv(argv[0], argv.data());
+  _exit(127);
+}
+
+inline int wait_status(pid_t pid) {
+  int st = 0;
+  while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+  }
+  return st;
+}
+
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(f), {}};
+}
+
+// The folder guarantees (README "Run folders") of a run folder in any state a run can leave it
+// in, killed or not: "" when they hold, else which one does not.
+//  - capture.csv, if there, starts with the header and holds whole 7-column rows; only a last line
+//    without '\n' may be cut (read_capture ignores it);
+//  - report.json is absent, or it parses and names the capture beside it: same rows, bytes, hash.
+inline std::string folder_invariants(const std::filesystem::path& dir, bool* cut_row = nullptr) {
+  namespace fs = std::filesystem;
+  if (fs::exists(dir / "report.json.tmp")) return "a fixed-name report.json.tmp is there";
+  std::string cap;
+  const bool have_capture = fs::exists(dir / "capture.csv");
+  if (have_capture) {
+    cap = slurp(dir / "capture.csv");
+    const std::string header = std::string(tr::sequencer::kCaptureHeader) + "\n";
+    if (cap.size() < header.size()) {
+      if (header.compare(0, cap.size(), cap) != 0) return "capture.csv: not even the start of the header";
+    } else if (cap.compare(0, header.size(), header) != 0) {
+      return "capture.csv: no header";
+    }
+    size_t pos = std::min(cap.size(), header.size());
+    while (pos < cap.size()) {
+      const size_t nl = cap.find('\n', pos);
+      if (nl == std::string::npos) {
+        if (cut_row) *cut_row = true;
+        break;  // the cut last row
+      }
+      const std::string row = cap.substr(pos, nl - pos);
+      if (std::count(row.begin(), row.end(), ',') != 6) return "capture.csv: a row that is not 7 columns: " + row;
+      pos = nl + 1;
+    }
+  }
+  if (!fs::exists(dir / "report.json")) return "";
+  nlohmann::json j;
+  try {
+    j = read_json(dir / "report.json");
+  } catch (const std::exception& e) {
+    return std::string("report.json does not parse: ") + e.what();
+  }
+  if (!have_capture) return j.contains("capture") ? "report.json names a capture that is not there" : "";
+  if (!j.contains("capture")) return "report.json does not name the capture beside it";
+  char hash[17];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(tr::sequencer::fnv1a64(cap.data(), cap.size())));
+  const long long rows = static_cast<long long>(std::count(cap.begin(), cap.end(), '\n')) - 1;
+  const auto& c = j["capture"];
+  if (c.value("rows", -1LL) != rows || c.value("bytes", -1LL) != static_cast<long long>(cap.size()) ||
+      c.value("fnv1a64", "") != hash)
+    return "report.json's capture " + c.dump() + " is not the capture.csv beside it (" + std::to_string(rows) +
+           " rows, " + std::to_string(cap.size()) + " bytes, " + hash + ")";
+  return "";
 }
 
 }  // namespace e2e

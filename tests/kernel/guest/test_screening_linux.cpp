@@ -252,6 +252,7 @@ TEST(KernelScreening, WholeLinuxScreeningReportsMeasuredLateness) {
         realtime = station.realtime;
         sequencer::RunOptions opt;
         opt.out_dir = out;
+        opt.replace_outputs = true;  // the guest's folder may hold an earlier attempt's outputs
         opt.progress = false;
         opt.on_stop = [&](int done) {
           stops_seen = done;
