@@ -86,10 +86,15 @@ std::string check_run(const fs::path& dir, const config::Recipe& recipe, const s
     const auto& a = again.devices[i];
     const auto& r = run.devices[i];
     if (a.outcome != r.outcome) return "re-analysis of " + r.spec.id + ": " + sequencer::to_string(a.outcome) + ", run said " + sequencer::to_string(r.outcome);
-    if (a.checks.size() != r.checks.size()) return "re-analysis of " + r.spec.id + ": other checks";
-    for (size_t k = 0; k < a.checks.size(); ++k)
-      if (a.checks[k].name != r.checks[k].name || a.checks[k].passed != r.checks[k].passed)
-        return "re-analysis of " + r.spec.id + ": check " + a.checks[k].name + " judged otherwise";
+    // Every check the capture can judge (all but the live-only ones: self-test, temperature)
+    // gets the run's verdict.
+    if (a.checks.empty()) return "re-analysis of " + r.spec.id + ": no checks";
+    for (const auto& ca : a.checks) {
+      const auto it = std::find_if(r.checks.begin(), r.checks.end(),
+                                   [&](const auto& c) { return c.name == ca.name && c.segment == ca.segment; });
+      if (it == r.checks.end()) return "re-analysis of " + r.spec.id + ": check " + ca.name + " not in the run";
+      if (it->passed != ca.passed) return "re-analysis of " + r.spec.id + ": check " + ca.name + " judged otherwise";
+    }
   }
   return "";
 }
