@@ -1,5 +1,5 @@
 // tumblerig: end-of-line screening of MEMS accelerometers on a stepper turntable.
-//   tumblerig run RECIPE [--rig RIG.json] [--out DIR]
+//   tumblerig run RECIPE [--rig RIG.json] [--out DIR [--overwrite]]
 //   tumblerig validate RECIPE [--rig RIG.json]
 //   tumblerig analyze CAPTURE.csv --recipe RECIPE [--out DIR]
 //   tumblerig limits RECIPE [--parts N] [--false-reject A] [--seed S]

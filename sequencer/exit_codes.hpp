@@ -8,7 +8,7 @@ inline constexpr int kExitPass = 0;           // every DUT PASS (or a bring-up c
 inline constexpr int kExitFail = 1;           // some DUT FAIL
 inline constexpr int kExitInvalidInput = 2;   // invalid input: nothing moved
 inline constexpr int kExitError = 3;          // rig or device ERROR
-inline constexpr int kExitAborted = 130;      // SIGINT/SIGTERM (128 + SIGINT)
+inline constexpr int kExitAborted = 130;      // SIGINT, SIGTERM, SIGHUP or SIGPIPE (128 + SIGINT)
 
 int exit_code(Outcome o);
 // The run's outcome, and at least kExitError when an output could not be written: CI that asked
