@@ -43,7 +43,7 @@ void write_whole_file(const std::string& path, const std::string& text, Replace 
   const std::filesystem::path p(path);
   const std::string dir = p.has_parent_path() ? p.parent_path().string() : ".";
   std::string tmp = dir + "/." + p.filename().string() + ".XXXXXX";
-  const int fd = ::mkostemp(tmp.data(), O_CLOEXEC);
+  const int fd = ::mkostemp(tmp.data(), O_CLOEXEC | O_NOFOLLOW);  // O_EXCL is mkostemp's own
   if (fd < 0) throw std::runtime_error(sys_error("cannot create a temporary file for " + path));
   auto fail = [&](const std::string& why) {
     ::close(fd);

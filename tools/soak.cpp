@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include <malloc.h>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -39,6 +40,13 @@ long rss_kib() {
   const int n = std::fscanf(f, "%ld %ld", &pages_total, &pages_resident);
   std::fclose(f);
   return n == 2 ? pages_resident * (sysconf(_SC_PAGESIZE) / 1024) : -1;
+}
+
+// The heap in use (malloc'd and not freed, mmap'd blocks included): a leak grows it; RSS also moves
+// with what the allocator keeps of freed memory (fragmentation), which is not a leak.
+long heap_in_use_kib() {
+  const struct mallinfo2 m = mallinfo2();
+  return static_cast<long>((m.uordblks + m.hblkhd) / 1024);
 }
 
 int open_fds() {
@@ -100,18 +108,21 @@ std::string check_run(const fs::path& dir, const config::Recipe& recipe, const s
 }
 
 struct Window {
-  double rss_sum = 0;
-  long rss_max = 0;
+  double rss_sum = 0, heap_sum = 0;
+  long rss_max = 0, heap_max = 0;
   int fd_min = 1 << 30, fd_max = 0;
   int n = 0;
-  void add(long rss, int fds) {
+  void add(long rss, long heap, int fds) {
     rss_sum += double(rss);
     rss_max = std::max(rss_max, rss);
+    heap_sum += double(heap);
+    heap_max = std::max(heap_max, heap);
     fd_min = std::min(fd_min, fds);
     fd_max = std::max(fd_max, fds);
     ++n;
   }
   double rss_mean() const { return n ? rss_sum / n : 0; }
+  double heap_mean() const { return n ? heap_sum / n : 0; }
 };
 
 }  // namespace
@@ -164,19 +175,20 @@ int main(int argc, char** argv) {
     if (!keep) fs::remove_all(dir);
     // Measured after the folder is gone: what the process holds, not the page cache.
     const long rss = rss_kib();
+    const long heap = heap_in_use_kib();
     const int fds = open_fds();
-    if (i >= 1 && i < 1 + window) first.add(rss, fds);  // run 1 warms allocator and caches up
-    if (i >= runs - window) last.add(rss, fds);
+    if (i >= 1 && i < 1 + window) first.add(rss, heap, fds);  // run 1 warms allocator and caches up
+    if (i >= runs - window) last.add(rss, heap, fds);
     if ((i + 1) % 50 == 0) {
-      std::printf("  %d runs, RSS %ld KiB, %d fds, %d bad\n", i + 1, rss, fds, bad);
+      std::printf("  %d runs, RSS %ld KiB, heap in use %ld KiB, %d fds, %d bad\n", i + 1, rss, heap, fds, bad);
       std::fflush(stdout);
     }
   }
   if (!keep) fs::remove_all(root);
-  std::printf("first %d runs (after run 1): RSS mean %.0f KiB, max %ld KiB; fds %d..%d\n", first.n, first.rss_mean(),
-              first.rss_max, first.fd_min, first.fd_max);
-  std::printf("last  %d runs:              RSS mean %.0f KiB, max %ld KiB; fds %d..%d\n", last.n, last.rss_mean(),
-              last.rss_max, last.fd_min, last.fd_max);
+  for (const auto* w : {&first, &last})
+    std::printf("%s %d runs%s: RSS mean %.0f KiB, max %ld KiB; heap in use mean %.0f KiB, max %ld KiB; fds %d..%d\n",
+                w == &first ? "first" : "last ", w->n, w == &first ? " (after run 1)" : "              ", w->rss_mean(),
+                w->rss_max, w->heap_mean(), w->heap_max, w->fd_min, w->fd_max);
   std::printf("invalid or mismatched runs: %d of %d\n", bad, runs);
   const bool flat = last.rss_mean() <= 1.05 * first.rss_mean() && last.fd_max <= first.fd_max;
   std::printf("%s\n", flat && bad == 0 ? "FLAT: memory and descriptors steady, every run valid" : "NOT FLAT or invalid runs");

@@ -13,6 +13,7 @@ namespace {
 fs::path temp_file(const std::string& name) {
   auto d = fs::temp_directory_path() / ("tumblerig-test-" + std::to_string(::getpid()));
   fs::create_directories(d);
+  fs::remove(d / name);  // the writer creates its file exclusively
   return d / name;
 }
 std::string slurp(const fs::path& p) {
@@ -94,4 +95,36 @@ TEST(CaptureLog, CheckAgainstRecipeNamesWhatDiffers) {
   missing.segments[0].stops.pop_back();
   EXPECT_NE(check_against_recipe(missing, r).find("1 stop(s) in the capture, the recipe has 2 (an incomplete capture)"),
             std::string::npos);
+}
+
+// The writer's count of what it wrote is the file: report.json carries it (README "Run folders").
+TEST(CaptureLog, TheWritersStatsAreThoseOfTheFile) {
+  const auto p = temp_file("stats.csv");
+  CaptureWriter w(p.string());
+  using std::chrono::milliseconds;
+  w.append("dut1", config::SweepAxis::Z, 0, {milliseconds(10), milliseconds(20)}, {{9.8, 0.1, 0.2}, {9.7, 0.1, 0.2}});
+  w.flush();
+  w.append("dut1", config::SweepAxis::Z, 15, {milliseconds(30)}, {{1, 2, 3}});
+  w.close();
+  const auto text = slurp(p);
+  EXPECT_EQ(w.stats().rows, 3);
+  EXPECT_EQ(w.stats().bytes, static_cast<long long>(text.size()));
+  EXPECT_EQ(w.stats().fnv1a64, fnv1a64(text.data(), text.size()));
+  EXPECT_NE(w.stats().fnv1a64, fnv1a64(text.data(), text.size() - 1));
+}
+
+// A last line without its '\n' is a row cut by a kill mid-write: not data, not an error.
+TEST(CaptureLog, ACutLastRowIsIgnored) {
+  const auto p = temp_file("cut.csv");
+  {
+    std::ofstream f(p);
+    f << "device,segment,angle_deg,t_s,ax_mps2,ay_mps2,az_mps2\n"
+      << "dut1,Z,0,0.1,9.8,0,0\n"
+      << "dut1,Z,0,0.2,9.8,0,0\n"
+      << "dut1,Z,0,0.3,9.";
+  }
+  const auto devs = read_capture(p.string());
+  ASSERT_EQ(devs.size(), 1u);
+  ASSERT_EQ(devs[0].segments.size(), 1u);
+  EXPECT_EQ(devs[0].segments[0].stops[0].a_mps2.size(), 2u);
 }
