@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
   run->add_option("--rig", o.rig, "Rig config JSON (kind sim or linux)");
   run->add_option("--out", o.out, "Output folder (default: a new folder under ./runs/)");
   run->add_flag("--overwrite", o.overwrite,
-                "--out holds an earlier run's outputs: move them into DIR/earlier-N/ (without it: exit 2)");
+                "--out holds an earlier run's outputs: move them into DIR/earlier/ (then earlier-2/, ...) first; without it: exit 2");
   run->add_option("--capture-mode", o.capture_mode, "fifo or poll (overrides the recipe's capture.mode)")
       ->check(CLI::IsMember({"poll", "fifo"}));
   run->add_option("--junit", o.junit, "Also write the verdicts as JUnit XML to this file (for CI)");
@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
   analyze->add_option("--recipe", o.recipe, "Recipe JSON")->required();
   analyze->add_option("--junit", o.junit, "Also write the verdicts as JUnit XML to this file (for CI)");
   analyze->add_option("--out", o.out, "Output folder for report.json (default: a new folder under ./runs/)");
-  analyze->add_flag("--overwrite", o.overwrite, "--out holds an earlier report.json: move it into DIR/earlier-N/");
+  analyze->add_flag("--overwrite", o.overwrite, "--out holds an earlier report.json: move it into DIR/earlier/ (then earlier-2/, ...) first");
 
   auto* probe = app.add_subcommand("probe", "Probe every configured bus/address: WHO_AM_I, model, self-test");
   probe->add_option("--rig", o.rig, "Rig config JSON (default: the built-in simulated rig)");

@@ -60,7 +60,8 @@ std::string prepare_output_dir(const std::string& dir, const std::vector<std::st
     const std::string p = dir + "/" + name;
     if (::lstat(p.c_str(), &st) != 0) continue;  // lstat: a symlink is in the way as itself
     if (!overwrite) {
-      if (S_ISREG(st.st_mode)) return dir + " holds an earlier run's " + name + "; use --overwrite to move it aside, or another --out";
+      if (S_ISREG(st.st_mode))
+        return dir + " holds an earlier run's " + name + "; use --overwrite to move it aside, or another --out";
       if (S_ISLNK(st.st_mode)) return p + " is a symlink; it is not followed (use --overwrite to move it aside)";
       return p + " exists and is not a file; it cannot be written (use --overwrite to move it aside)";
     }

@@ -49,6 +49,15 @@ long heap_in_use_kib() {
   return static_cast<long>((m.uordblks + m.hblkhd) / 1024);
 }
 
+// RSS split as the kernel counts it: anonymous pages (heap, stacks) and file pages (the program's
+// own code and libraries as they are touched), KiB; -1 when unknown.
+long status_kib(const char* key) {
+  std::ifstream f("/proc/self/status");
+  for (std::string line; std::getline(f, line);)
+    if (line.rfind(key, 0) == 0) return std::atol(line.c_str() + std::strlen(key));
+  return -1;
+}
+
 int open_fds() {
   int n = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator("/proc/self/fd")) ++n;
@@ -74,7 +83,8 @@ std::string check_run(const fs::path& dir, const config::Recipe& recipe, const s
   if (!j.contains("devices") || j["devices"].size() != recipe.devices.size()) return "report has the wrong devices";
   for (size_t i = 0; i < run.devices.size(); ++i) {
     const auto& d = j["devices"][i];
-    if (d.value("id", "") != run.devices[i].spec.id || d.value("outcome", "") != sequencer::to_string(run.devices[i].outcome))
+    if (d.value("id", "") != run.devices[i].spec.id ||
+        d.value("outcome", "") != sequencer::to_string(run.devices[i].outcome))
       return "report device " + std::to_string(i) + " differs from the run's";
     if (!d.contains("checks") || d["checks"].empty()) return "report device " + std::to_string(i) + " has no checks";
   }
@@ -93,7 +103,9 @@ std::string check_run(const fs::path& dir, const config::Recipe& recipe, const s
   for (size_t i = 0; i < run.devices.size(); ++i) {
     const auto& a = again.devices[i];
     const auto& r = run.devices[i];
-    if (a.outcome != r.outcome) return "re-analysis of " + r.spec.id + ": " + sequencer::to_string(a.outcome) + ", run said " + sequencer::to_string(r.outcome);
+    if (a.outcome != r.outcome)
+      return "re-analysis of " + r.spec.id + ": " + sequencer::to_string(a.outcome) + ", run said " +
+             sequencer::to_string(r.outcome);
     // Every check the capture can judge (all but the live-only ones: self-test, temperature)
     // gets the run's verdict.
     if (a.checks.empty()) return "re-analysis of " + r.spec.id + ": no checks";
@@ -180,7 +192,8 @@ int main(int argc, char** argv) {
     if (i >= 1 && i < 1 + window) first.add(rss, heap, fds);  // run 1 warms allocator and caches up
     if (i >= runs - window) last.add(rss, heap, fds);
     if ((i + 1) % 50 == 0) {
-      std::printf("  %d runs, RSS %ld KiB, heap in use %ld KiB, %d fds, %d bad\n", i + 1, rss, heap, fds, bad);
+      std::printf("  %d runs, RSS %ld KiB (anon %ld, file %ld), heap in use %ld KiB, %d fds, %d bad\n", i + 1, rss,
+                  status_kib("RssAnon:"), status_kib("RssFile:"), heap, fds, bad);
       std::fflush(stdout);
     }
   }

@@ -199,7 +199,8 @@ inline std::string folder_invariants(const std::filesystem::path& dir, bool* cut
   if (!have_capture) return j.contains("capture") ? "report.json names a capture that is not there" : "";
   if (!j.contains("capture")) return "report.json does not name the capture beside it";
   char hash[17];
-  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(tr::sequencer::fnv1a64(cap.data(), cap.size())));
+  const uint64_t h = tr::sequencer::fnv1a64(cap.data(), cap.size());
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(h));
   const long long rows = static_cast<long long>(std::count(cap.begin(), cap.end(), '\n')) - 1;
   const auto& c = j["capture"];
   if (c.value("rows", -1LL) != rows || c.value("bytes", -1LL) != static_cast<long long>(cap.size()) ||
