@@ -192,8 +192,9 @@ int main(int argc, char** argv) {
     if (i >= 1 && i < 1 + window) first.add(rss, heap, fds);  // run 1 warms allocator and caches up
     if (i >= runs - window) last.add(rss, heap, fds);
     if ((i + 1) % 50 == 0) {
-      std::printf("  %d runs, RSS %ld KiB (anon %ld, file %ld), heap in use %ld KiB, %d fds, %d bad\n", i + 1, rss,
-                  status_kib("RssAnon:"), status_kib("RssFile:"), heap, fds, bad);
+      std::printf("  %d runs, RSS %ld KiB (anon %ld, file %ld), heap in use %ld KiB (of an arena of %zu KiB), %d fds, "
+                  "%d bad\n",
+                  i + 1, rss, status_kib("RssAnon:"), status_kib("RssFile:"), heap, mallinfo2().arena / 1024, fds, bad);
       std::fflush(stdout);
     }
   }
