@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <chrono>
 #include <map>
 #include <random>
 #include <regex>
@@ -178,4 +179,30 @@ TEST(Kill, Defect2_AKilledRunLeavesNoStaleVerdictBesideItsCapture) {
   EXPECT_GT(e2e::count_lines(out / "capture.csv"), 1u);
   EXPECT_EQ(e2e::folder_invariants(out), "");
   EXPECT_EQ(e2e::read_json(out / "earlier" / "report.json")["outcome"], "PASS");
+}
+
+// The seam chooses the moment; this is the same check with the moment left to chance: ten
+// SIGKILLs from outside at random wall-clock times within a run's duration (some may come after
+// the run has ended: then the folder must be whole and PASS).
+TEST(Kill, SigkillsFromOutsideAtRandomTimesLeaveAConsistentFolder) {
+  const auto dir = e2e::fresh_dir("kill-outside");
+  const std::string recipe = small_recipe(dir);
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(e2e::run_cli("run -q " + q(recipe) + " --out " + q((dir / "timing").string())).code, 0);
+  const auto run_us = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0).count();
+  std::mt19937_64 rng(11);
+  int killed = 0;
+  for (int i = 0; i < 10; ++i) {
+    const auto out = dir / ("k" + std::to_string(i));
+    e2e::Spawn s;
+    s.args = {"run", "-q", recipe, "--out", out.string()};
+    const pid_t pid = e2e::spawn(s);
+    usleep(static_cast<useconds_t>(std::uniform_int_distribution<long long>(0, run_us)(rng)));
+    kill(pid, SIGKILL);
+    const int st = e2e::wait_status(pid);
+    killed += WIFSIGNALED(st);
+    EXPECT_EQ(e2e::folder_invariants(out), "") << "kill " << i;
+    if (WIFEXITED(st)) EXPECT_EQ(e2e::read_json(out / "report.json")["outcome"], "PASS") << "kill " << i;
+  }
+  std::printf("%d of 10 kills came while the run was going\n", killed);
 }
