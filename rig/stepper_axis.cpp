@@ -8,9 +8,8 @@
 
 #include <spdlog/fmt/fmt.h>
 
-#include "hal/crash_point.hpp"
-
 #include "config/rig_config_parser.hpp"
+#include "hal/crash_point.hpp"
 
 namespace tr::rig {
 namespace {
