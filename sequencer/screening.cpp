@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <stdexcept>
 
 #include <spdlog/spdlog.h>
@@ -12,6 +13,7 @@
 #include "sequencer/offset_registers.hpp"
 #include "sequencer/progress.hpp"
 #include "sequencer/report.hpp"
+#include "sequencer/run_folder.hpp"
 #include "sequencer/stillness.hpp"
 
 namespace tr::sequencer {
@@ -53,8 +55,9 @@ class Screening {
       d.driver = dut.driver.get();
       duts_.push_back(std::move(d));
     }
-    sinks_.own(report_json_sink(opt.out_dir + "/report.json"));
+    // capture.csv closes first: report.json then names the capture as it stays on disk.
     sinks_.own(std::make_unique<CaptureCsvSink>(opt.out_dir + "/capture.csv"));
+    sinks_.own(report_json_sink(opt.out_dir + "/report.json"));
     for (auto* s : opt.sinks) sinks_.add(*s);
   }
 
@@ -84,6 +87,8 @@ class Screening {
   // say why not.
   bool measure() {
     try {
+      if (opt_.replace_outputs)  // never a stale report beside this run's capture
+        for (const auto& name : kRunOutputs) std::remove((opt_.out_dir + "/" + name).c_str());
       sinks_.run_started(rec_);  // before anything moves: no capture file, no run
       prepare();
       home();

@@ -24,3 +24,9 @@ target_link_libraries(tumblerig_analyze_memory PRIVATE nlohmann_json::nlohmann_j
 target_compile_definitions(tumblerig_analyze_memory PRIVATE TUMBLERIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                            TUMBLERIG_BINARY="$<TARGET_FILE:tumblerig>")
 add_dependencies(tumblerig_analyze_memory tumblerig)
+
+# The all-day soak: N screenings in one process; RSS and fds must stay flat, every report valid and
+# every capture re-analysing to the same verdicts (README, "Soak").
+add_executable(tumblerig_soak soak.cpp)
+target_link_libraries(tumblerig_soak PRIVATE tr_station tr_config)
+target_compile_definitions(tumblerig_soak PRIVATE TUMBLERIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
