@@ -69,6 +69,8 @@ t0=$(tr_now)
 cmake --build "$build" -j2 --target tumblerig tumblerig_gen test_hal test_sim test_rig test_sensors test_config test_sequencer test_e2e tumblerig_screening_power
 echo "cross-test: $arch build: $(tr_elapsed "$t0") s; $(file -b "$build/app/tumblerig" 2>/dev/null | cut -d, -f1-2 || true)" >&2
 tr_hint "a unit test failed under $qemu: ctest's summary above names it"
+# screening_power_fast (the fast recipe's population bar, ≈ 40 s natively, several minutes under
+# qemu) stays out: screening_power_bar already puts a population through the armhf arithmetic.
 # Label mc (the 400-run uncertainty Monte Carlo, ≈ 80 s natively) stays out: it checks statistics,
 # not the target's arithmetic, which the rest covers, and under qemu it would take most of CI's time.
-ctest --test-dir "$build" -L 'unit|e2e' -LE mc -E '^Golden\.' --output-on-failure --no-tests=error -j2 "$@"
+ctest --test-dir "$build" -L 'unit|e2e' -LE mc -E '^(Golden\.|screening_power_fast$)' --output-on-failure --no-tests=error -j2 "$@"

@@ -5,7 +5,7 @@
 # Any sanitizer report fails it, including one from a tumblerig process a test started and whose
 # exit code the test expected to be non-zero: every report is also written to
 # build-asan/sanitizer-logs/, which must be empty at the end. Label mc (a 400-run Monte Carlo of
-# statistics) stays out, and so does the screening-power benchmark bar; kernel tests need qemu.
+# statistics) stays out, and so do the screening-power bars (populations of hundreds of runs: statistics too); kernel tests need qemu.
 cd "$(dirname "$0")/.."
 TR_SCRIPT=sanitize-test
 source scripts/lib/common.sh
@@ -27,7 +27,7 @@ rm -rf "$logs" && mkdir -p "$logs"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:exitcode=86:log_path=$logs/asan:strict_string_checks=1:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:exitcode=86:log_path=$logs/ubsan"
 tr_hint "a test failed under the sanitizers: ctest's summary above names it; reports are in $logs"
-ctest --test-dir "$build" -L 'unit|e2e' -LE mc -E '^screening_power_bar$' --output-on-failure --no-tests=error -j2 "$@"
+ctest --test-dir "$build" -L 'unit|e2e' -LE mc -E '^screening_power_' --output-on-failure --no-tests=error -j2 "$@"
 if compgen -G "$logs/*" >/dev/null; then
   for f in "$logs"/*; do echo "== $f"; head -60 "$f"; done >&2
   tr_die "sanitizer reports above ($(ls "$logs" | wc -l) file(s) in $logs)" \

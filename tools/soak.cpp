@@ -98,7 +98,7 @@ std::string check_run(const fs::path& dir, const config::Recipe& recipe, const s
       c.value("bytes", -1LL) != static_cast<long long>(text.size()) || c.value("fnv1a64", "") != hash)
     return "report's capture (" + c.dump() + ") is not the capture.csv beside it (" + std::to_string(rows) + " rows, " +
            std::to_string(text.size()) + " bytes, " + hash + ")";
-  const auto again = sequencer::analyse_recorded(recipe, sequencer::read_capture((dir / "capture.csv").string()),
+  const auto again = sequencer::analyse_recorded(recipe, sequencer::read_capture((dir / "capture.csv").string(), recipe).devices,
                                                  (dir / "capture.csv").string());
   for (size_t i = 0; i < run.devices.size(); ++i) {
     const auto& a = again.devices[i];
