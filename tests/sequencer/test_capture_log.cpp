@@ -147,8 +147,15 @@ TEST(CaptureLog, ACutLastRowIsIgnored) {
       << "dut1,Z,0,0.2,9.8,0,0\n"
       << "dut1,Z,0,0.3,9.";
   }
-  const auto devs = read_capture(p.string());
+  config::Recipe r;
+  r.capture.samples = 3;
+  r.devices = {{"dut1", config::ChipModel::mpu9250, "i2c-1", 0x68}};
+  r.segments = {{config::SweepAxis::Z, {0}}};
+  const auto cap = read_capture(p.string(), r);
+  EXPECT_EQ(cap.cut_row_line, 4);
+  const auto& devs = cap.devices;
   ASSERT_EQ(devs.size(), 1u);
   ASSERT_EQ(devs[0].segments.size(), 1u);
-  EXPECT_EQ(devs[0].segments[0].stops[0].a_mps2.size(), 2u);
+  EXPECT_EQ(devs[0].segments[0].stops[0].samples, 2);
+  EXPECT_NE(check_against_recipe(devs[0], r).find("2 samples in the capture, the recipe asks for 3"), std::string::npos);
 }
