@@ -19,7 +19,9 @@ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWI
   -DTUMBLERIG_SANITIZE=address,undefined -DTUMBLERIG_BUILD_TESTS=ON >/dev/null
 tr_hint "the sanitizer build failed: see the compiler's message above"
 t0=$(tr_now)
-cmake --build "$build" -j2
+# Only what labels unit and e2e run (the kernel guest, tools and the mc binary are not needed).
+cmake --build "$build" -j2 --target tumblerig tumblerig_gen test_hal test_sim test_rig test_sensors test_config \
+  test_sequencer test_e2e
 echo "sanitize-test: build: $(tr_elapsed "$t0") s" >&2
 
 logs=$PWD/$build/sanitizer-logs
