@@ -4,6 +4,7 @@
 # build-fuzz/ and runs each for a fixed time from its committed seed corpus (tests/fuzz/corpus/,
 # copied: the committed corpus is not changed by a run).
 #   scripts/fuzz.sh [SECONDS]     each target for SECONDS (default 30; CI's short run)
+#   scripts/fuzz.sh --runs N      each target for N executions (the README's long run: 1000000)
 # Prints each target's executions; fails on the first crash, leak, timeout or sanitizer report,
 # with the input saved under build-fuzz/artifacts/ (make it a regression input in the corpus and
 # a test). The README's "Fuzzing" section has the figures of a long run.
@@ -11,8 +12,12 @@ cd "$(dirname "$0")/.."
 TR_SCRIPT=fuzz
 source scripts/lib/common.sh
 
-seconds=${1:-30}
-[[ $seconds =~ ^[0-9]+$ ]] || tr_die "SECONDS must be a whole number, got '$seconds'" "usage: scripts/fuzz.sh [SECONDS]"
+seconds=30 runs=
+if [[ ${1:-} == --runs ]]; then runs=${2:-}; [[ $runs =~ ^[0-9]+$ ]] || tr_die "--runs needs a whole number" "usage: scripts/fuzz.sh [SECONDS | --runs N]"
+elif [[ -n ${1:-} ]]; then seconds=$1
+fi
+[[ $seconds =~ ^[0-9]+$ ]] || tr_die "SECONDS must be a whole number, got '$seconds'" "usage: scripts/fuzz.sh [SECONDS | --runs N]"
+if [[ -n $runs ]]; then limit=(-runs="$runs"); else limit=(-max_total_time="$seconds"); fi
 
 tr_ensure_pkgs clang g++ cmake make pkg-config libeigen3-dev nlohmann-json3-dev libspdlog-dev libcli11-dev libgpiod-dev
 tr_hint "CMake could not configure the fuzz build with clang++: see its message above"
@@ -29,11 +34,12 @@ for t in recipe rig_config capture; do
   log=build-fuzz/fuzz_$t.log
   tr_hint "fuzz_$t found a crash or sanitizer report: the input is in build-fuzz/artifacts/, the log in $log"
   # -rss_limit_mb: a reader that buffers without bound is a bug here too.
-  ASAN_OPTIONS=detect_leaks=1 build-fuzz/tests/fuzz/fuzz_$t "$work" -max_total_time="$seconds" -timeout=10 \
+  ASAN_OPTIONS=detect_leaks=1 build-fuzz/tests/fuzz/fuzz_$t "$work" "${limit[@]}" -timeout=10 \
     -rss_limit_mb=1024 -max_len=65536 -print_final_stats=1 -artifact_prefix=build-fuzz/artifacts/$t- >"$log" 2>&1 || {
     tail -40 "$log" >&2
     false
   }
-  runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$')
-  echo "fuzz: fuzz_$t: $runs executions in ${seconds} s, no crash ($(ls "$work" | wc -l) corpus inputs)"
+  done_runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$')
+  took=$(grep -o 'Done [0-9]* runs in [0-9]* second' "$log" | grep -o 'in [0-9]*' | grep -o '[0-9]*$')
+  echo "fuzz: fuzz_$t: $done_runs executions in ${took:-?} s, no crash ($(ls "$work" | wc -l) corpus inputs)"
 done
