@@ -6,10 +6,15 @@
 #include <memory>
 #include <optional>
 
+#include <unistd.h>
+
 #include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
 
+#include "app/serials.hpp"
+#include "config/canonical_json.hpp"
 #include "config/recipe_parser.hpp"
+#include "config/sha256.hpp"
 #include "config/rig_config_parser.hpp"
 #include "sequencer/abort_signal.hpp"
 #include "sequencer/capture_log.hpp"
@@ -38,6 +43,27 @@ Inputs load_inputs(const Options& o) {
   Inputs in{config::load_recipe(o.recipe), o.rig.empty() ? config::default_sim_rig() : config::load_rig_config(o.rig)};
   config::check_rig_against_recipe(in.rig, in.recipe);
   return in;
+}
+
+// Who screens which lot with exactly which inputs: the hashes of the canonical recipe and rig
+// config (config/canonical_json.hpp), read again here so the hash is of what was checked.
+sequencer::RunIdentity run_identity(const Options& o, const Inputs& in) {
+  sequencer::RunIdentity id;
+  id.operator_name = o.operator_name;
+  id.lot = o.lot;
+  id.part_number = in.recipe.dut.part_number.value_or("");
+  id.recipe_sha256 = config::sha256_hex(config::canonical_json_file(o.recipe));
+  id.rig_file = in.rig.source;
+  if (!o.rig.empty()) id.rig_sha256 = config::sha256_hex(config::canonical_json_file(o.rig));
+  return id;
+}
+
+// --operator and --lot go into every record as given: one line of printable text.
+std::string label_problem(const std::string& option, const std::string& v) {
+  if (v.size() > 128) return option + ": at most 128 characters";
+  for (unsigned char c : v)
+    if (c < 0x20 || c == 0x7f) return option + ": control characters are not allowed";
+  return "";
 }
 
 // A new folder under ./runs/, created exclusively (sequencer/run_folder.hpp): two runs started in
@@ -164,9 +190,22 @@ int cmd_validate(const Options& o) {
 
 int cmd_run(const Options& o) {
   Inputs in;
+  std::map<std::string, sequencer::DutIdentity> duts;
+  sequencer::RunIdentity identity;
   try {
     in = load_inputs(o);
+    for (const auto& [option, v] : {std::pair{"--operator", &o.operator_name}, std::pair{"--lot", &o.lot}})
+      if (const std::string why = label_problem(option, *v); !why.empty()) throw SerialError(why);
+    identity = run_identity(o, in);
+    // Every socket gets its serial before anything is created or moved; the terminal is asked only
+    // when stdin is one (a scanner is a keyboard), never a pipe or /dev/null.
+    Prompt prompt;
+    if (::isatty(STDIN_FILENO)) prompt = {&std::cin, &std::cerr};
+    duts = assign_serials(in.recipe, in.rig, {o.serials, o.serials_file, o.no_serials}, prompt);
   } catch (const config::ConfigError& e) {
+    std::cerr << e.what() << "\nnothing was moved.\n";
+    return kExitInvalidInput;
+  } catch (const SerialError& e) {
     std::cerr << e.what() << "\nnothing was moved.\n";
     return kExitInvalidInput;
   }
@@ -184,6 +223,8 @@ int cmd_run(const Options& o) {
   opt.abort = &sequencer::install_abort_signals();
   opt.progress = !o.quiet;
   opt.write_offset_registers = o.write_offsets;
+  opt.identity = identity;
+  opt.duts = duts;
   std::optional<sequencer::Station> station;
   try {
     station.emplace(station::build_station(in.rig, in.recipe));
@@ -191,6 +232,14 @@ int cmd_run(const Options& o) {
     // The station could not be built (missing GPIO chip, bus, permissions): nothing moved.
     spdlog::error("station: {}", e.what());
     auto r = sequencer::new_record(in.recipe, in.rig.kind, in.rig.station);
+    r.identity = identity;
+    for (const auto& spec : in.recipe.devices) {  // nothing was tested: the sockets, no per-DUT records
+      sequencer::DeviceRecord d;
+      d.spec = spec;
+      d.identity = duts.at(spec.id);
+      d.error = "not tested: the station was not built";
+      r.devices.push_back(std::move(d));
+    }
     r.outcome = sequencer::Outcome::error;
     r.error = std::string("station: ") + e.what() + "; nothing was moved";
     deliver(r, dir, o);

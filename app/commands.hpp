@@ -2,6 +2,7 @@
 // The subcommands of the tumblerig CLI; each returns the process exit code (sequencer/exit_codes.hpp).
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace tr::app {
 
@@ -19,6 +20,11 @@ struct Options {
   double design_u_fraction = 0.01, design_cross_u_fraction = 0.05, design_noise_u_fraction = 0.05;
   double design_nack_escape = 1e-3;
   std::string name;
+  // run: DUT identity (app/serials.hpp) and who screens which lot
+  std::vector<std::string> serials;  // --serial SOCKET=SN, repeatable
+  std::string serials_file;          // --serials FILE
+  bool no_serials = false;           // --no-serials: a lab run
+  std::string operator_name, lot;
 };
 
 int cmd_run(const Options& o);

@@ -1,5 +1,6 @@
 // tumblerig: end-of-line screening of MEMS accelerometers on a stepper turntable.
 //   tumblerig run RECIPE [--rig RIG.json] [--out DIR [--overwrite]]
+//                 (--serial SOCKET=SN ... | --serials FILE | --no-serials | a terminal prompt) [--operator O] [--lot L]
 //   tumblerig validate RECIPE [--rig RIG.json]
 //   tumblerig analyze CAPTURE.csv --recipe RECIPE [--out DIR]
 //   tumblerig limits RECIPE [--parts N] [--false-reject A] [--seed S]
@@ -39,6 +40,13 @@ int main(int argc, char** argv) {
   run->add_option("--junit", o.junit, "Also write the verdicts as JUnit XML to this file (for CI)");
   run->add_flag("--write-offsets", o.write_offsets,
                 "Write the measured offsets into MPU-9250 offset registers and verify them");
+  run->add_option("--serial", o.serials, "SOCKET=SERIAL: the serial of the part in a socket (repeatable); socket "
+                                         "labels from the rig config's sockets, else the recipe's device ids");
+  run->add_option("--serials", o.serials_file, "CSV file with the header socket,serial and one SOCKET,SERIAL per line");
+  run->add_flag("--no-serials", o.no_serials,
+                "A lab run: no serials, no per-DUT records (without serials, a terminal is asked, else exit 2)");
+  run->add_option("--operator", o.operator_name, "Who runs the station (into report and per-DUT records)");
+  run->add_option("--lot", o.lot, "The lot (batch) the parts come from (into report and per-DUT records)");
 
   auto* validate = app.add_subcommand("validate", "Check a recipe (and rig config) without touching the rig");
   validate->add_option("recipe", o.recipe, "Recipe JSON")->required();

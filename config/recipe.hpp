@@ -176,6 +176,14 @@ inline constexpr Spelling<GravitySource> kGravitySourceSpellings[] = {{GravitySo
 constexpr std::span<const Spelling<GravitySource>> spellings(GravitySource) { return kGravitySourceSpellings; }
 std::string to_string(GravitySource s);  // "recipe" | "somigliana"
 
+// What a production line knows about the parts before they are screened (issue 11): which part
+// this recipe screens, and what its serial numbers look like.
+struct DutConfig {
+  // ECMAScript regex the whole serial must match (std::regex_match); none = any non-empty serial.
+  std::optional<std::string> serial_pattern;
+  std::optional<std::string> part_number;  // the part screened, into every per-DUT record
+};
+
 struct Recipe {
   std::string source;  // file path (or "<built-in>") for messages
   std::string name;
@@ -190,6 +198,7 @@ struct Recipe {
   CalibrationConfig calibration;  // the model fitted to all stops
   SpecConfig spec;  // parameter checks: bias, sensitivity and noise per axis against the datasheet
   std::array<std::optional<OffsetStop>, 3> offset_stops;  // x, y, z; empty = automatic
+  DutConfig dut;
 };
 
 }  // namespace tr::config

@@ -261,6 +261,24 @@ const Table& offset_stops_table() {
   return t;
 }
 
+const Table& dut_table() {
+  static const Table t{
+      "dut", "What the line knows about the parts: their part number and what their serials look like (issue 11).",
+      {
+          field(&DutConfig::serial_pattern,
+                {.key = "serial_pattern", .type = Type::string, .min_length = 1, .expected = "a non-empty regex",
+                 .default_text = "any non-empty serial",
+                 .description = "ECMAScript regular expression the whole serial must match (std::regex_match: "
+                                "\"SN[0-9]{4}\" takes SN0001, not xSN0001y); a serial that does not match is "
+                                "refused before anything moves (exit 2)."}),
+          field(&DutConfig::part_number, {.key = "part_number", .type = Type::string, .min_length = 1,
+                                          .expected = "a non-empty part number", .default_text = "none",
+                                          .description = "The part screened, written into every per-DUT record."}),
+      },
+      defaults_from<DutConfig>()};
+  return t;
+}
+
 const Table& site_table() {
   static const Table t{
       "site", "Where the rig stands (for local gravity).",
@@ -330,6 +348,9 @@ const Table& recipe_table() {
                                        .table = &spec_table()}),
           {.key = "offset_stops", .type = Type::object, .default_text = "automatic",
            .description = "The stop each axis offset (eq. 2) is taken from.", .table = &offset_stops_table()},
+          object_field(&Recipe::dut, {.key = "dut", .default_text = "no pattern, no part number",
+                                      .description = "The parts' identity: serial pattern and part number.",
+                                      .table = &dut_table()}),
       },
       defaults_from<Recipe>()};
   return t;
@@ -338,7 +359,7 @@ const Table& recipe_table() {
 std::vector<const Table*> recipe_tables() {
   return {&recipe_table(), &device_table(), &segment_table(), &capture_table(), &limits_table(),
           &calibration_table(), &spec_table(), &spec_mpu9250_table(),
-          &spec_lsm9ds1_table(), &offset_stops_table(), &offset_stop_table(), &site_table()};
+          &spec_lsm9ds1_table(), &offset_stops_table(), &offset_stop_table(), &site_table(), &dut_table()};
 }
 
 }  // namespace tr::config

@@ -17,6 +17,7 @@ const Table& spec_lsm9ds1_table(); // spec.lsm9ds1
 const Table& offset_stops_table(); // offset_stops: x, y, z
 const Table& site_table();         // site: latitude_deg, height_m
 const Table& offset_stop_table();  // offset_stops.x and its siblings
+const Table& dut_table();          // dut: serial_pattern, part_number
 
 // Every recipe table, in the order the README lists them.
 std::vector<const Table*> recipe_tables();

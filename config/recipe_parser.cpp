@@ -1,6 +1,7 @@
 #include "config/recipe_parser.hpp"
 
 #include <algorithm>
+#include <regex>
 #include <cmath>
 #include <filesystem>
 
@@ -242,6 +243,14 @@ Recipe parse_recipe(const json& j, const std::string& source) {
     recipe.gravity_source = GravitySource::somigliana;
   }
   check_calibration_model(j, issues, recipe);
+  if (recipe.dut.serial_pattern) {
+    try {
+      (void)std::regex(*recipe.dut.serial_pattern);
+    } catch (const std::regex_error& e) {
+      issues.add("/dut/serial_pattern", "expected an ECMAScript regular expression, found \"" +
+                                            *recipe.dut.serial_pattern + "\" (" + e.what() + ")");
+    }
+  }
   issues.throw_if_any();
   return recipe;
 }

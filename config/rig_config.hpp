@@ -98,6 +98,15 @@ struct SimWorldConfig {
   double die_warmup_tau_s = 180.0;
 };
 
+// A device position of the fixture (TestStand's TEST_SOCKET_INDEX, STDF's SITE_NUM): the chip at
+// bus+address sits in the socket the operator knows by its label.
+struct SocketConfig {
+  std::string bus;
+  uint8_t address = 0;
+  std::string label;  // printed on the fixture, e.g. "A1"; what --serial LABEL=SN names
+  int number = 0;     // 1-based position, for per-socket yield
+};
+
 struct RigConfig {
   std::string source;  // file path or "<built-in>"
   std::string kind = "sim";  // "sim" | "linux"
@@ -107,6 +116,7 @@ struct RigConfig {
   std::optional<StepperAxisConfig> flip;  // required when changeover is flip_axis
   std::vector<std::pair<std::string, std::string>> buses;  // name -> device path (linux); default /dev/<name>
   SimWorldConfig sim;
+  std::vector<SocketConfig> sockets;  // empty: each recipe device is its own socket (dut_socket())
 };
 
 }  // namespace tr::config

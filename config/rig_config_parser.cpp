@@ -4,6 +4,7 @@
 #include <cmath>
 #include <optional>
 #include <regex>
+#include <stdexcept>
 
 #include "config/json_reader.hpp"
 #include "config/recipe_parser.hpp"
@@ -110,6 +111,26 @@ std::vector<SimDeviceConfig> parse_sim_devices(const json& arr, const std::strin
   return devices;
 }
 
+std::vector<SocketConfig> parse_sockets(const json& arr, const std::string& ptr, Issues& issues) {
+  std::vector<SocketConfig> sockets;
+  for_each_object(arr, ptr, issues, rig_table().at("sockets"), "an array of sockets",
+                  [&](std::size_t, const ObjectReader& o) {
+    SocketConfig s;
+    if (!read_fields(o, socket_table(), &s).empty()) return;
+    // One chip in two sockets, or two sockets under one name, would put a serial on the wrong part.
+    for (std::size_t k = 0; k < sockets.size(); ++k) {
+      const std::string also = " (also " + pointer_append(ptr, k) + ")";
+      if (sockets[k].bus == s.bus && sockets[k].address == s.address)
+        issues.add(o.child("address"), "two sockets at bus \"" + s.bus + "\" address " + format_address(s.address) + also);
+      if (sockets[k].label == s.label) issues.add(o.child("label"), "two sockets labelled \"" + s.label + "\"" + also);
+      if (sockets[k].number == s.number)
+        issues.add(o.child("number"), "two sockets numbered " + std::to_string(s.number) + also);
+    }
+    sockets.push_back(s);
+  });
+  return sockets;
+}
+
 void parse_buses(const json& b, const std::string& ptr, Issues& issues, RigConfig& rig) {
   // Any bus name is a key, so no unknown-key check here.
   if (!b.is_object()) {
@@ -198,6 +219,7 @@ RigConfig parse_rig_config(const json& j, const std::string& source) {
   if (const json* v = top.get("flip", flip_needed ? Need::required : Need::optional, t.at("flip").expected))
     rig.flip = parse_axis(*v, "/flip", issues, "flip", is_linux);
   if (const json* v = top.get("buses")) parse_buses(*v, "/buses", issues, rig);
+  if (const json* v = top.get("sockets")) rig.sockets = parse_sockets(*v, "/sockets", issues);
   check_distinct_lines(rig, issues);
   if (!is_linux) {
     rig.sim.devices_from_recipe = !top.get("devices");
@@ -229,8 +251,28 @@ RigConfig default_sim_rig() {
   return rig;
 }
 
+DutSocket dut_socket(const RigConfig& rig, const Recipe& recipe, std::size_t device) {
+  const DeviceSpec& d = recipe.devices.at(device);
+  if (rig.sockets.empty()) return {d.id, static_cast<int>(device) + 1};
+  for (const auto& s : rig.sockets)
+    if (s.bus == d.bus && s.address == d.address) return {s.label, s.number};
+  // check_rig_against_recipe() refuses such a pair before anything asks.
+  throw std::logic_error("recipe device " + d.id + " sits in no socket of " + rig.source);
+}
+
 void check_rig_against_recipe(const RigConfig& rig, const Recipe& recipe) {
   std::vector<ConfigIssue> issues;
+  if (!rig.sockets.empty())
+    for (std::size_t i = 0; i < recipe.devices.size(); ++i) {
+      const DeviceSpec& d = recipe.devices[i];
+      const bool seated = std::any_of(rig.sockets.begin(), rig.sockets.end(), [&](const SocketConfig& s) {
+        return s.bus == d.bus && s.address == d.address;
+      });
+      if (!seated)
+        issues.push_back({recipe.source, pointer_append("/devices", i),
+                          "no socket at bus \"" + d.bus + "\" address " + format_address(d.address) + " in " +
+                              rig.source + "'s sockets (every device needs a socket, so its serial has a place)"});
+    }
   if (rig.changeover == Changeover::flip_axis && !rig.flip)
     issues.push_back({rig.source, "/flip", "required key missing; changeover \"flip_axis\" needs a flip axis"});
 

@@ -34,6 +34,15 @@ RigConfig default_sim_rig();
 // them against approach_direction must lie within the flip's max_travel_deg from home.
 void check_rig_against_recipe(const RigConfig& rig, const Recipe& recipe);
 
+// The socket recipe device `device` sits in: the rig's socket at its bus+address, or without
+// sockets in the rig config the device itself (label its id, number its 1-based place in the
+// recipe), so `--serial dut1=SN0001` works on the built-in sim rig.
+struct DutSocket {
+  std::string label;
+  int number = 0;
+};
+DutSocket dut_socket(const RigConfig& rig, const Recipe& recipe, std::size_t device);
+
 // The device node for a bus: the `buses` entry, else "/dev/<bus>".
 std::string bus_device_path(const RigConfig& rig, const std::string& bus);
 

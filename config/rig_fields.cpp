@@ -272,6 +272,25 @@ const Table& sim_world_table() {
   return t;
 }
 
+const Table& socket_table() {
+  using S = SocketConfig;
+  static const Table t{
+      "socket",
+      "A device position of the fixture (TestStand's socket index, STDF's SITE_NUM): the chip at bus+address sits "
+      "in the socket with this label and number.",
+      {
+          field(&S::bus, {.key = "bus", .type = Type::name, .required = true, .description = "I2C bus name."}),
+          field(&S::address, {.key = "address", .type = Type::i2c_address, .required = true,
+                             .description = "7-bit I2C address."}),
+          field(&S::label, {.key = "label", .type = Type::name, .required = true,
+                           .description = "The socket's name on the fixture (what --serial LABEL=SN names)."}),
+          field(&S::number, {.key = "number", .type = Type::integer, .range = Range::closed(1, 255), .required = true,
+                            .description = "The socket's position, 1-based (per-socket yield)."}),
+      },
+      nullptr};
+  return t;
+}
+
 const Table& rig_table() {
   using R = RigConfig;
   static const Table t{
@@ -310,6 +329,11 @@ const Table& rig_table() {
           {.key = "buses", .type = Type::map, .pattern = "^/",
            .expected = "an absolute device path such as \"/dev/i2c-1\"", .default_text = "/dev/<name>",
            .description = "Bus name to device node, e.g. {\"i2c-1\": \"/dev/i2c-1\"}.", .only_kind = "linux"},
+          {.key = "sockets", .type = Type::array, .expected = "an array of sockets",
+           .default_text = "each recipe device is a socket: label its id, number its place in the recipe",
+           .description = "The fixture's device positions; every recipe device must sit in one. Labels and "
+                          "numbers are unique.",
+           .table = &socket_table()},
       },
       defaults_from<R>()};
   return t;
@@ -318,7 +342,7 @@ const Table& rig_table() {
 std::vector<const Table*> rig_tables() {
   return {&rig_table(),        &axis_table(),         &line_table(),           &sim_device_table(),
           &sim_faults_table(), &stuck_fault_table(), &saturation_fault_table(),
-          &sim_world_table()};
+          &sim_world_table(),  &socket_table()};
 }
 
 }  // namespace tr::config

@@ -50,6 +50,9 @@ struct SelfTestResult {
   // (a 3× response on top of gravity clips at ±2 g and can land inside the window) and it fails.
   std::array<bool, 3> saturated{};
   std::string detail;  // what was compared, human-readable
+  // The factory self-test trim the chip holds (MPU-9250: SELF_TEST_X/Y/Z_ACCEL codes, 0 = none),
+  // where the driver reads it; none for chips without (LSM9DS1: fixed datasheet limits).
+  std::optional<std::array<int, 3>> factory_trim;
 };
 
 class Accelerometer {

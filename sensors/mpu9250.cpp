@@ -182,6 +182,7 @@ SelfTestResult Mpu9250::self_test() {
 
     SelfTestResult t;
     t.supported = true;
+    t.factory_trim = std::array<int, 3>{codes[0], codes[1], codes[2]};
     t.passed = true;
     t.detail = fmt::format("self-test at ±2 g, 1 kHz, 92 Hz DLPF, mean of {} samples off and on; pass: 0.5 ≤ "
                            "response/factory ≤ 1.5 (factory = 2620·1.01^(code−1) LSB), or 225–675 mg if code is 0",

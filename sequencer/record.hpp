@@ -5,6 +5,7 @@
 // it into JSON, and the outputs (record sinks) all receive this same record.
 // FAIL belongs to a DUT; ERROR and ABORTED belong to the station.
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -76,8 +77,20 @@ struct OffsetRegisterRecord {
   std::optional<BiasVerification> verify_bias;  // when written
 };
 
+// Which part sat where (issue 11): the socket of the fixture and the serial the operator gave it.
+struct DutIdentity {
+  std::string serial;  // empty with --no-serials (a lab run: no per-DUT record)
+  std::string socket_label;
+  int socket_number = 0;
+  // The how-many-th test of this serial. Always 1 until the results store counts earlier attempts
+  // (issue 11, retest policy); a field now so the per-DUT record's layout does not change then.
+  int attempt = 1;
+};
+
 struct DeviceRecord {
   config::DeviceSpec spec;
+  DutIdentity identity;
+  std::optional<uint8_t> who_am_i;  // as the probe read it (none when the chip did not answer)
   Outcome outcome = Outcome::error;
   std::string error;  // why ERROR, empty otherwise
   double odr_hz = 0, bandwidth_hz = 0, range_g = 0;
@@ -149,8 +162,22 @@ struct CaptureFileStats {
   uint64_t fnv1a64 = 0;  // FNV-1a 64 of the file's bytes (a check against mix-ups, not a signature)
 };
 
+// Who screened, which batch, and exactly which inputs (issue 11): the per-DUT record repeats it.
+struct RunIdentity {
+  std::string operator_name;  // --operator; empty when not given
+  std::string lot;            // --lot; empty when not given
+  std::string part_number;    // the recipe's dut.part_number; empty when it has none
+  std::string recipe_sha256;  // of the recipe's canonical JSON (config/canonical_json.hpp)
+  std::string rig_file;       // the rig config's path, or "<built-in>"
+  std::optional<std::string> rig_sha256;  // of its canonical JSON; none for the built-in rig
+};
+
 struct RunRecord {
   std::string recipe_name, recipe_file;
+  RunIdentity identity;
+  // Wall-clock UTC, whole seconds: when the run began (before anything moved) and when its record
+  // was finished. Unset in records made without a screening (analyze, a station that was not built).
+  std::optional<std::chrono::system_clock::time_point> started, finished;
   std::string rig_kind, station;
   std::optional<uint64_t> seed;
   GravityRecord gravity;
@@ -164,6 +191,7 @@ struct RunRecord {
 
   // Where the outputs went (not part of the record's content).
   std::string written_to;                  // report.json, or its fallback
+  std::vector<std::string> dut_records;    // the per-DUT records written, relative to the run folder
   std::vector<std::string> output_errors;  // outputs that could not be written
 };
 

@@ -4,6 +4,7 @@
 #include <map>
 
 #include "hal/i2c.hpp"
+#include "sequencer/utc_time.hpp"
 #include "version/version.hpp"
 
 namespace tr::sequencer {
@@ -213,6 +214,12 @@ json device_json(const DeviceRecord& d) {
   j["model"] = config::to_string(d.spec.model);
   j["bus"] = d.spec.bus;
   j["address"] = hal::hex8(d.spec.address);
+  if (!d.identity.socket_label.empty()) {
+    j["serial"] = d.identity.serial.empty() ? json(nullptr) : json(d.identity.serial);
+    j["socket"] = {{"label", d.identity.socket_label}, {"number", d.identity.socket_number}};
+    j["attempt"] = d.identity.attempt;
+  }
+  if (d.who_am_i) j["who_am_i"] = hal::hex8(*d.who_am_i);
   j["outcome"] = to_string(d.outcome);
   if (!d.error.empty()) j["error"] = d.error;
   j["odr_hz"] = d.odr_hz;
@@ -235,6 +242,7 @@ json device_json(const DeviceRecord& d) {
     j["self_test"] = {{"supported", d.self_test->supported},          {"passed", d.self_test->passed},
                       {"response_mps2", vec3(d.self_test->response_mps2)}, {"low_mps2", vec3(d.self_test->low_mps2)},
                       {"high_mps2", vec3(d.self_test->high_mps2)},      {"detail", d.self_test->detail}};
+  if (d.self_test && d.self_test->factory_trim) j["self_test"]["factory_trim"] = *d.self_test->factory_trim;
   return j;
 }
 
@@ -268,6 +276,8 @@ json summary_json(const std::vector<DeviceRecord>& devices) {
 
 }  // namespace
 
+json to_json(const DeviceRecord& d) { return device_json(d); }
+
 json to_json(const RunRecord& r) {
   json j;
   j["tool"] = {{"name", "tumblerig"}, {"version", tr::version::version()}, {"commit", tr::version::commit()}};
@@ -275,6 +285,17 @@ json to_json(const RunRecord& r) {
   j["recipe_file"] = r.recipe_file;
   j["rig"] = {{"kind", r.rig_kind}, {"station", r.station}};
   if (r.seed) j["rig"]["seed"] = *r.seed;
+  const auto or_null = [](const std::string& v) { return v.empty() ? json(nullptr) : json(v); };
+  if (!r.identity.recipe_sha256.empty()) {  // a screening run (analyze has no station, operator or lot)
+    j["operator"] = or_null(r.identity.operator_name);
+    j["lot"] = or_null(r.identity.lot);
+    j["part_number"] = or_null(r.identity.part_number);
+    j["inputs"] = {{"recipe_sha256", r.identity.recipe_sha256},
+                   {"rig_config", r.identity.rig_file},
+                   {"rig_config_sha256", r.identity.rig_sha256 ? json(*r.identity.rig_sha256) : json(nullptr)}};
+  }
+  if (r.started) j["started_utc"] = iso8601_utc(*r.started);
+  if (r.finished) j["finished_utc"] = iso8601_utc(*r.finished);
   j["gravity"] = {{"value_mps2", r.gravity.value_mps2},
                   {"source", config::to_string(r.gravity.source)},
                   {"u_mps2", r.gravity.u_mps2}};
@@ -290,6 +311,7 @@ json to_json(const RunRecord& r) {
     std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(r.capture->fnv1a64));
     j["capture"] = {{"file", r.capture->file}, {"rows", r.capture->rows}, {"bytes", r.capture->bytes}, {"fnv1a64", hash}};
   }
+  if (!r.dut_records.empty()) j["dut_records"] = r.dut_records;
   j["summary"] = summary_json(r.devices);
   j["devices"] = json::array();
   for (const auto& d : r.devices) j["devices"].push_back(device_json(d));

@@ -8,5 +8,7 @@
 namespace tr::sequencer {
 
 nlohmann::json to_json(const RunRecord& r);
+// One device as report.json's devices[] holds it (the per-DUT record takes its checks from here).
+nlohmann::json to_json(const DeviceRecord& d);
 
 }  // namespace tr::sequencer

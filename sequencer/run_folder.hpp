@@ -11,7 +11,7 @@
 namespace tr::sequencer {
 
 // What a screening run writes into its folder; analyze writes only the report.
-inline const std::vector<std::string> kRunOutputs = {"report.json", "capture.csv"};
+inline const std::vector<std::string> kRunOutputs = {"report.json", "capture.csv", "duts"};
 inline const std::vector<std::string> kAnalysisOutputs = {"report.json"};
 
 // Creates `base`, else base-2, base-3, …: the first that did not exist (parents as needed).

@@ -9,12 +9,14 @@
 
 #include "rig/stepper_axis.hpp"
 #include "sequencer/capture_sink.hpp"
+#include "sequencer/dut_record.hpp"
 #include "sequencer/judging.hpp"
 #include "sequencer/offset_registers.hpp"
 #include "sequencer/progress.hpp"
 #include "sequencer/report.hpp"
 #include "sequencer/run_folder.hpp"
 #include "sequencer/stillness.hpp"
+#include "sequencer/utc_time.hpp"
 
 namespace tr::sequencer {
 
@@ -49,14 +51,21 @@ class Screening {
       : recipe_(recipe), st_(st), opt_(opt), mode_(opt.capture_mode.value_or(recipe.capture.mode)), progress_(opt.progress) {
     rec_ = new_record(recipe, st.kind, st.name);
     rec_.seed = st.seed;
+    rec_.identity = opt.identity;
     for (const auto& dut : st.duts) {
       DutState d;
       d.record.spec = dut.spec;
+      if (auto it = opt.duts.find(dut.spec.id); it != opt.duts.end())
+        d.record.identity = it->second;
+      else
+        d.record.identity = {"", dut.spec.id, static_cast<int>(duts_.size()) + 1, 1};
       d.driver = dut.driver.get();
       duts_.push_back(std::move(d));
     }
     // capture.csv closes first: report.json then names the capture as it stays on disk.
     sinks_.own(std::make_unique<CaptureCsvSink>(opt.out_dir + "/capture.csv"));
+    // The per-DUT records before report.json, so the report lists them (or says why not).
+    sinks_.own(dut_record_sink(opt.out_dir + "/duts"));
     sinks_.own(report_json_sink(opt.out_dir + "/report.json"));
     for (auto* s : opt.sinks) sinks_.add(*s);
   }
@@ -64,6 +73,7 @@ class Screening {
   RunRecord run() {
     const auto wall0 = std::chrono::steady_clock::now();
     const hal::Nanos rig0 = st_.clock->now();
+    rec_.started = wall_now_seconds();
     const bool completed = measure();
     st_.disable_motors();
     progress_.finish();
@@ -78,6 +88,7 @@ class Screening {
     if (completed) conclude();
     rec_.rig_s = hal::to_seconds(st_.clock->now() - rig0);
     rec_.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    rec_.finished = wall_now_seconds();
     sinks_.run_finished(rec_);
     return std::move(rec_);
   }
@@ -121,7 +132,7 @@ class Screening {
 
   void prepare_dut(DutState& s) {
     try {
-      s.driver->probe();
+      s.record.who_am_i = s.driver->probe();
       s.driver->reset();
       // The self-test restores the registers it changed; configure() below sets the capture's anyway.
       if (recipe_.spec.self_test) s.record.self_test = s.driver->self_test();

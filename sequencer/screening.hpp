@@ -5,6 +5,7 @@
 // further sinks. A fault or an abort still delivers the record and everything captured so far.
 #include <atomic>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,6 +31,11 @@ struct RunOptions {
   bool progress = true;
   // The paper's conclusion: write the measured offsets into MPU-9250 offset registers and verify.
   bool write_offset_registers = false;
+  // Who screens which lot with which inputs (issue 11), copied into the record.
+  RunIdentity identity;
+  // Per recipe device id: its socket and serial. A device not listed sits in a socket named after
+  // its id, numbered by its place in the station, without a serial.
+  std::map<std::string, DutIdentity> duts;
   // Called after every finished stop with the number of stops done (tests, line-software hooks).
   std::function<void(int stops_done)> on_stop;
 };
