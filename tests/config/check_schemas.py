@@ -5,6 +5,9 @@
                                                  parser-accepted variants and tests/config/invalid
   check_schemas.py SOURCE_DIR TUMBLERIG report   report.schema.json: a sample, its layout pins, and
                                                  the report of a real run on the simulated rig
+  check_schemas.py SOURCE_DIR TUMBLERIG dut      dut_record.schema.json: the per-DUT records of a real
+                                                 run, mutations of one, and its shared definitions
+                                                 against report.schema.json's
 The parser's verdicts come from `tumblerig validate`, so schema and parser are compared, not two
 copies of the same expectations.
 """
@@ -321,14 +324,68 @@ def check_report():
     # The report of a real run (the default screening on the simulated rig).
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "run")
-        r = subprocess.run(TUMBLERIG + ["run", os.path.join(SRC, "fixtures/recipes/eol_8dut.json"), "--out", out, "-q"],
-                           capture_output=True, text=True)
+        r = subprocess.run(TUMBLERIG + ["run", os.path.join(SRC, "fixtures/recipes/eol_8dut.json"), "--out", out, "-q",
+                                        "--no-serials"],
+                           capture_output=True, text=True, stdin=subprocess.DEVNULL)
         if r.returncode not in (0, 1):
             fail(f"tumblerig run exited {r.returncode}: {r.stderr}")
         else:
             expect_valid(v, json.load(open(os.path.join(out, "report.json"))), "report.json of a run")
 
 
-{"config": check_config, "report": check_report}[MODE]()
+def check_dut_record():
+    v = validator("dut_record.schema.json")
+    house_rules("dut_record.schema.json", False)
+    # The check, calibration and self-test definitions are the report's: copies that must not drift.
+    dut, report = load("config/schemas/dut_record.schema.json"), load("config/schemas/report.schema.json")
+    dev = report["properties"]["devices"]["items"]["properties"]
+    for key in ("checks", "socket", "attempt"):
+        if dut["properties"][key] != dev[key]:
+            fail(f"dut_record.schema.json: {key} differs from report.schema.json's devices[].{key}")
+    for key in ("calibration", "self_test"):
+        if dut["properties"][key]["anyOf"][1] != dev[key]:
+            fail(f"dut_record.schema.json: {key} differs from report.schema.json's devices[].{key}")
+    if dut["properties"]["tool"] != report["properties"]["tool"]:
+        fail("dut_record.schema.json: tool differs from report.schema.json's")
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "run")
+        serials = []
+        for i in range(1, 9):
+            serials += ["--serial", f"dut{i}=SN{i:04d}"]
+        r = subprocess.run(TUMBLERIG + ["run", os.path.join(SRC, "fixtures/recipes/eol_8dut.json"), "--out", out, "-q",
+                                        "--operator", "anna", "--lot", "L1"] + serials,
+                           capture_output=True, text=True, stdin=subprocess.DEVNULL)
+        if r.returncode != 0:
+            fail(f"tumblerig run exited {r.returncode}: {r.stderr}")
+            return
+        expect_valid(validator("report.schema.json"), json.load(open(os.path.join(out, "report.json"))),
+                     "report.json of a run with serials")
+        names = sorted(os.listdir(os.path.join(out, "duts")))
+        if len(names) != 8:
+            fail(f"expected 8 per-DUT records, found {names}")
+        records = [json.load(open(os.path.join(out, "duts", n))) for n in names]
+        for n, rec in zip(names, records):
+            expect_valid(v, rec, "duts/" + n)
+        rec = records[0]
+        for pointer, key, value in [("/serial", "serial", "a/b"), ("/serial", "serial", None),
+                                    ("/socket/number", ("socket", "number"), 0), ("/attempt", "attempt", 0),
+                                    ("/started_utc", "started_utc", "2026-12-12 10:15"),
+                                    ("/recipe/sha256", ("recipe", "sha256"), "ABC"),
+                                    ("/outcome", "outcome", "ABORTED"), ("/checks/0/passed", ("checks", 0, "passed"), "y"),
+                                    ("/chip/who_am_i", ("chip", "who_am_i"), "71"), ("/marginal", "marginal", None)]:
+            m = copy.deepcopy(rec)
+            obj, path = m, key if isinstance(key, tuple) else (key,)
+            for p in path[:-1]:
+                obj = obj[p]
+            if value is None:
+                del obj[path[-1]]
+            else:
+                obj[path[-1]] = value
+            places = set().union(set(), *(pointers(e) for e in errors(v, m)))
+            if pointer not in places:
+                fail(f"dut record mutation: no issue at {pointer} (issues at {sorted(places)})")
+
+
+{"config": check_config, "report": check_report, "dut": check_dut_record}[MODE]()
 print(f"{len(failures)} failure(s)")
 sys.exit(1 if failures else 0)

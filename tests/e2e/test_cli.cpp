@@ -40,7 +40,7 @@ TEST(Cli, InvalidRecipeExitsTwoNamingFilePointerAndExpectationAndMovesNothing) {
   EXPECT_NE(v.out.find("bad.json: /capture/sampels: unknown key"), std::string::npos) << v.out;
   EXPECT_NE(v.out.find("did you mean \"samples\""), std::string::npos) << v.out;
   EXPECT_NE(v.out.find("/capture/rate_hz"), std::string::npos) << v.out;
-  const auto r = tumblerig("run " + q((dir / "bad.json").string()) + " --out " + q((dir / "out").string()));
+  const auto r = tumblerig("run --no-serials " + q((dir / "bad.json").string()) + " --out " + q((dir / "out").string()));
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("nothing was moved"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(dir / "out" / "report.json"));
@@ -72,7 +72,7 @@ TEST(Cli, RigLackingARecipeDeviceIsInvalidInput) {
   auto j = e2e::read_json(e2e::fixture("rigs/paper_sim.json"));
   j["devices"].erase(1);
   std::ofstream(dir / "rig.json") << j.dump(2);
-  const auto r = tumblerig("run " + q(e2e::fixture("recipes/paper_procedure.json")) + " --rig " +
+  const auto r = tumblerig("run --no-serials " + q(e2e::fixture("recipes/paper_procedure.json")) + " --rig " +
                            q((dir / "rig.json").string()) + " --out " + q((dir / "out").string()));
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("0x6a"), std::string::npos) << r.out;
@@ -80,7 +80,7 @@ TEST(Cli, RigLackingARecipeDeviceIsInvalidInput) {
 
 TEST(Cli, DefaultScreeningRunAndAnalyzeAgree) {
   auto dir = e2e::fresh_dir("cli-run");
-  const auto r = tumblerig("run -q " + q(e2e::fixture("recipes/eol_8dut.json")) + " --out " + q((dir / "run").string()) +
+  const auto r = tumblerig("run -q --no-serials " + q(e2e::fixture("recipes/eol_8dut.json")) + " --out " + q((dir / "run").string()) +
                            " --junit " + q((dir / "junit.xml").string()));
   ASSERT_EQ(r.code, 0) << r.out;
   {
@@ -115,7 +115,7 @@ TEST(Cli, DefaultScreeningRunAndAnalyzeAgree) {
 
 TEST(Cli, WriteOffsetsProgramsTheMpu9250AndVerifies) {
   auto dir = e2e::fresh_dir("cli-offsets");
-  const auto r = tumblerig("run -q " + q(e2e::fixture("recipes/paper_procedure.json")) + " --rig " +
+  const auto r = tumblerig("run -q --no-serials " + q(e2e::fixture("recipes/paper_procedure.json")) + " --rig " +
                            q(e2e::fixture("rigs/paper_sim.json")) + " --write-offsets --out " + q(dir.string()));
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = e2e::read_json(dir / "report.json");
@@ -184,7 +184,7 @@ TEST(Cli, SigintToARunningProcessExits130WithMotorOffAndWholeStopsOnly) {
     const std::string recipe = (dir / "long.json").string(), rig = e2e::fixture("rigs/paper_sim.json");
     std::vector<const char*> argv;
     if (!launcher.empty()) argv.push_back(launcher.c_str());
-    for (const char* a : {TUMBLERIG_BINARY, "run", "-q", recipe.c_str(), "--rig", rig.c_str(), "--out", out.c_str()})
+    for (const char* a : {TUMBLERIG_BINARY, "run", "--no-serials", "-q", recipe.c_str(), "--rig", rig.c_str(), "--out", out.c_str()})
       argv.push_back(a);
     argv.push_back(nullptr);
     execv(argv[0], const_cast<char* const*>(argv.data()));
@@ -214,7 +214,7 @@ TEST(Cli, SigintToARunningProcessExits130WithMotorOffAndWholeStopsOnly) {
 TEST(Cli, AnalyzeJudgesWholeDutsAndMarksIncompleteOnesAsErrors) {
   auto dir = e2e::fresh_dir("cli-truncated");
   const auto recipe = e2e::fixture("recipes/paper_procedure.json");
-  const auto r = tumblerig("run -q " + q(recipe) + " --rig " + q(e2e::fixture("rigs/paper_sim.json")) + " --out " +
+  const auto r = tumblerig("run -q --no-serials " + q(recipe) + " --rig " + q(e2e::fixture("rigs/paper_sim.json")) + " --out " +
                            q((dir / "run").string()));
   ASSERT_EQ(r.code, 0) << r.out;
   // The LSM9DS1's last stop loses its final row (as if the file were cut there); the MPU-9250's
@@ -243,7 +243,7 @@ TEST(Cli, AnalyzeJudgesWholeDutsAndMarksIncompleteOnesAsErrors) {
 TEST(Cli, AReportPathThatIsAFolderIsInvalidInputAndNothingMoves) {
   auto dir = e2e::fresh_dir("cli-unwritable");
   std::filesystem::create_directories(dir / "report.json");  // a folder where the file should go
-  const auto r = tumblerig("run -q " + q(e2e::fixture("recipes/paper_procedure.json")) + " --out " + q(dir.string()));
+  const auto r = tumblerig("run -q --no-serials " + q(e2e::fixture("recipes/paper_procedure.json")) + " --out " + q(dir.string()));
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("report.json exists and is not a file"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("nothing was moved"), std::string::npos) << r.out;
@@ -251,7 +251,7 @@ TEST(Cli, AReportPathThatIsAFolderIsInvalidInputAndNothingMoves) {
 }
 
 TEST(Cli, AnUnwritableOutputFolderIsInvalidInputAndNothingMoves) {
-  const auto r = tumblerig("run -q " + q(e2e::fixture("recipes/paper_procedure.json")) + " --out /proc/tumblerig-no");
+  const auto r = tumblerig("run -q --no-serials " + q(e2e::fixture("recipes/paper_procedure.json")) + " --out /proc/tumblerig-no");
   EXPECT_EQ(r.code, 2) << r.out;
 }
 
@@ -283,7 +283,7 @@ TEST(Cli, VersionNamesProjectVersionAndCommitAsTheReportDoes) {
   EXPECT_EQ(v.out, "tumblerig " + version + " (commit " + commit + ")\n");
 
   auto dir = e2e::fresh_dir("cli-version");
-  const auto r = tumblerig("run -q " + q(e2e::fixture("recipes/paper_procedure.json")) + " --out " + q(dir.string()));
+  const auto r = tumblerig("run -q --no-serials " + q(e2e::fixture("recipes/paper_procedure.json")) + " --out " + q(dir.string()));
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = e2e::read_json(dir / "report.json");
   EXPECT_EQ(j["tool"]["version"], version);

@@ -1,7 +1,7 @@
 // Golden outputs: the command line's files and verdict lines for fixed runs on the simulated rig
 // (seeded, virtual clock) are compared with recorded ones, so a refactor that changes a figure, a
 // key, a row or a line shows up here. Only what legitimately varies between two runs of the same
-// binary is normalised: the tool version and commit, wall-clock durations, log timestamps and paths that
+// binary is normalised: the tool version and commit, wall-clock durations and times, log timestamps and paths that
 // depend on where the tree or the output folder is.
 //
 // TUMBLERIG_UPDATE_GOLDEN=1 rewrites the golden files from the current binary (review the diff).
@@ -45,6 +45,8 @@ nlohmann::json normalise_report(nlohmann::json j) {
   j["tool"]["version"] = "<version>";
   j["tool"]["commit"] = "<commit>";
   j["timing"]["wall_s"] = "<wall>";
+  for (const char* k : {"started_utc", "finished_utc"})
+    if (j.contains(k)) j[k] = "<utc>";
   j["recipe_file"] = fs::path(j["recipe_file"].get<std::string>()).filename().string();
   if (j["rig"]["kind"] == "recorded")  // the station of an analysis is the capture's path
     j["rig"]["station"] = fs::path(j["rig"]["station"].get<std::string>()).filename().string();
@@ -102,7 +104,7 @@ void expect_text(const std::string& got, const fs::path& out_dir, const std::str
 
 TEST(Golden, DefaultScreeningReportCaptureJunitAndVerdictLines) {
   const auto dir = e2e::fresh_dir("golden-default");
-  const auto r = tumblerig("run " + q(e2e::fixture("recipes/eol_8dut.json")) + " --out " + q(dir.string()) +
+  const auto r = tumblerig("run --no-serials " + q(e2e::fixture("recipes/eol_8dut.json")) + " --out " + q(dir.string()) +
                            " --junit " + q((dir / "junit.xml").string()) + " -q");
   EXPECT_EQ(r.code, 0) << r.out;
   expect_report(dir / "report.json", "default_report.json");
@@ -114,7 +116,7 @@ TEST(Golden, DefaultScreeningReportCaptureJunitAndVerdictLines) {
 // `analyze` of the default screening's own capture: the same analysis and judging as the run.
 TEST(Golden, AnalyzeOfTheDefaultCapture) {
   const auto run_dir = e2e::fresh_dir("golden-analyze-run");
-  ASSERT_EQ(tumblerig("run " + q(e2e::fixture("recipes/eol_8dut.json")) + " --out " + q(run_dir.string()) + " -q").code, 0);
+  ASSERT_EQ(tumblerig("run --no-serials " + q(e2e::fixture("recipes/eol_8dut.json")) + " --out " + q(run_dir.string()) + " -q").code, 0);
   expect_same_digest(run_dir / "capture.csv", "default_capture.sha256");
   const auto dir = e2e::fresh_dir("golden-analyze");
   const auto r = tumblerig("analyze " + q((run_dir / "capture.csv").string()) + " --recipe " +
@@ -131,7 +133,7 @@ namespace {
 void expect_golden_run(const std::string& name, const std::string& recipe, const std::string& rig,
                        const std::string& flags, int exit_code) {
   const auto dir = e2e::fresh_dir("golden-" + name);
-  const auto r = tumblerig("run " + q(recipe) + " --rig " + q(rig) + " " + flags + " --out " + q(dir.string()) + " -q");
+  const auto r = tumblerig("run --no-serials " + q(recipe) + " --rig " + q(rig) + " " + flags + " --out " + q(dir.string()) + " -q");
   EXPECT_EQ(r.code, exit_code) << r.out;
   expect_report(dir / "report.json", name + "_report.json");
   expect_text(r.out, dir, name + "_stdout.txt");

@@ -58,7 +58,7 @@ int lines_of(const std::string& s) {
 const fs::path& recorded_capture() {
   static const fs::path capture = [] {
     const auto dir = e2e::fresh_dir("hostile-capture");
-    const auto r = tumblerig("run " + q(recipe_path()) + " -q --out " + q((dir / "run").string()));
+    const auto r = tumblerig("run --no-serials " + q(recipe_path()) + " -q --out " + q((dir / "run").string()));
     EXPECT_EQ(r.code, 0) << r.out;
     return dir / "run" / "capture.csv";
   }();
@@ -72,7 +72,7 @@ const fs::path& recorded_capture() {
 TEST(HostileInput, OverflowingNumberIsExitTwoWithFileAndPointer) {
   const auto dir = e2e::fresh_dir("hostile-overflow");
   const auto recipe = with_number(dir, recipe_path(), "gravity_mps2", "1e400");
-  for (const std::string& cmd : {"validate " + q(recipe.string()), "run " + q(recipe.string()) + " --out " + q((dir / "out").string()),
+  for (const std::string& cmd : {"validate " + q(recipe.string()), "run --no-serials " + q(recipe.string()) + " --out " + q((dir / "out").string()),
                                  "probe --recipe " + q(recipe.string())}) {
     const auto r = tumblerig(cmd);
     EXPECT_EQ(r.code, 2) << cmd << ": " << r.out;

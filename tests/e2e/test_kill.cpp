@@ -32,7 +32,7 @@ std::string small_recipe(const fs::path& dir) {
 // The crash points a whole run passes, per phase.
 std::map<std::string, long long> count_points(const fs::path& dir, const std::string& recipe) {
   e2e::Spawn s;
-  s.args = {"run", "-q", recipe, "--out", (dir / "count").string()};
+  s.args = {"run", "--no-serials", "-q", recipe, "--out", (dir / "count").string()};
   s.env = {"TUMBLERIG_CRASH_COUNTS=1"};
   s.out_file = (dir / "count.txt").string();
   const int st = e2e::wait_status(e2e::spawn(s));
@@ -61,7 +61,7 @@ TEST(Kill, FiftySigkillsOverHomingMoveCaptureAndReportLeaveAConsistentFolder) {
     const long long n = std::uniform_int_distribution<long long>(1, points.at(phase))(rng);
     const auto out = dir / ("k" + std::to_string(i));
     e2e::Spawn s;
-    s.args = {"run", "-q", recipe, "--out", out.string()};
+    s.args = {"run", "--no-serials", "-q", recipe, "--out", out.string()};
     s.env = {"TUMBLERIG_CRASH_AT=" + phase + ":" + std::to_string(n)};
     s.out_file = (dir / ("k" + std::to_string(i) + ".txt")).string();
     const int st = e2e::wait_status(e2e::spawn(s));
@@ -98,7 +98,7 @@ struct Sizes {
 };
 
 Sizes whole_run_sizes(const fs::path& dir, const std::string& recipe) {
-  const auto r = e2e::run_cli("run -q " + q(recipe) + " --out " + q((dir / "sizes").string()));
+  const auto r = e2e::run_cli("run -q --no-serials " + q(recipe) + " --out " + q((dir / "sizes").string()));
   EXPECT_EQ(r.code, 0) << r.out;
   return {static_cast<long long>(fs::file_size(dir / "sizes" / "capture.csv")),
           static_cast<long long>(fs::file_size(dir / "sizes" / "report.json"))};
@@ -115,7 +115,7 @@ TEST(Kill, AFullDiskDuringTheCaptureLeavesWholeRowsAndAMatchingReport) {
   const std::string recipe = small_recipe(dir);
   const auto sizes = whole_run_sizes(dir, recipe);
   e2e::Spawn s;
-  s.args = {"run", "-q", recipe, "--out", (dir / "out").string()};
+  s.args = {"run", "--no-serials", "-q", recipe, "--out", (dir / "out").string()};
   s.fsize_limit = sizes.capture / 2;
   s.out_file = (dir / "out.txt").string();
   const int st = e2e::wait_status(e2e::spawn(s));
@@ -147,9 +147,9 @@ TEST(Kill, Defect2_AReportThatCannotBeWrittenLeavesNoStaleVerdict) {
   const auto sizes = whole_run_sizes(dir, recipe);
   ASSERT_LT(sizes.capture, sizes.report) << "the recipe no longer makes a capture smaller than its report";
   const auto out = dir / "out";
-  ASSERT_EQ(e2e::run_cli("run -q " + q(recipe) + " --out " + q(out.string())).code, 0);
+  ASSERT_EQ(e2e::run_cli("run -q --no-serials " + q(recipe) + " --out " + q(out.string())).code, 0);
   e2e::Spawn s;
-  s.args = {"run", "-q", recipe, "--out", out.string(), "--overwrite"};
+  s.args = {"run", "--no-serials", "-q", recipe, "--out", out.string(), "--overwrite"};
   s.fsize_limit = (sizes.capture + sizes.report) / 2;
   s.out_file = (dir / "out.txt").string();
   const int st = e2e::wait_status(e2e::spawn(s));
@@ -169,9 +169,9 @@ TEST(Kill, Defect2_AKilledRunLeavesNoStaleVerdictBesideItsCapture) {
   const auto dir = e2e::fresh_dir("kill-stale");
   const std::string recipe = small_recipe(dir);
   const auto out = dir / "out";
-  ASSERT_EQ(e2e::run_cli("run -q " + q(recipe) + " --out " + q(out.string())).code, 0);
+  ASSERT_EQ(e2e::run_cli("run -q --no-serials " + q(recipe) + " --out " + q(out.string())).code, 0);
   e2e::Spawn s;
-  s.args = {"run", "-q", recipe, "--out", out.string(), "--overwrite"};
+  s.args = {"run", "--no-serials", "-q", recipe, "--out", out.string(), "--overwrite"};
   s.env = {"TUMBLERIG_CRASH_AT=capture:1000"};
   const int st = e2e::wait_status(e2e::spawn(s));
   ASSERT_TRUE(WIFSIGNALED(st) && WTERMSIG(st) == SIGKILL);
@@ -188,14 +188,14 @@ TEST(Kill, SigkillsFromOutsideAtRandomTimesLeaveAConsistentFolder) {
   const auto dir = e2e::fresh_dir("kill-outside");
   const std::string recipe = small_recipe(dir);
   const auto t0 = std::chrono::steady_clock::now();
-  ASSERT_EQ(e2e::run_cli("run -q " + q(recipe) + " --out " + q((dir / "timing").string())).code, 0);
+  ASSERT_EQ(e2e::run_cli("run -q --no-serials " + q(recipe) + " --out " + q((dir / "timing").string())).code, 0);
   const auto run_us = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0).count();
   std::mt19937_64 rng(11);
   int killed = 0;
   for (int i = 0; i < 10; ++i) {
     const auto out = dir / ("k" + std::to_string(i));
     e2e::Spawn s;
-    s.args = {"run", "-q", recipe, "--out", out.string()};
+    s.args = {"run", "--no-serials", "-q", recipe, "--out", out.string()};
     const pid_t pid = e2e::spawn(s);
     usleep(static_cast<useconds_t>(std::uniform_int_distribution<long long>(0, run_us)(rng)));
     kill(pid, SIGKILL);

@@ -42,7 +42,7 @@ TEST(RunFolder, Defect1_RunsStartedInTheSameSecondNeverShareAFolder) {
     std::vector<pid_t> pids;
     for (int k = 0; k < 8; ++k) {
       e2e::Spawn s;
-      s.args = {"run", recipe, "-q"};
+      s.args = {"run", "--no-serials", recipe, "-q"};
       s.cwd = dir.string();
       s.out_file = (dir / ("out-" + std::to_string(round) + "-" + std::to_string(k) + ".txt")).string();
       pids.push_back(e2e::spawn(s));
@@ -74,21 +74,21 @@ TEST(RunFolder, Defect3_AnEarlierRunsOutputsAreRefusedOrMovedAsideNeverOverwritt
   const auto dir = e2e::fresh_dir("folder-earlier");
   const std::string recipe = recipe_with_samples(dir, 20);
   const std::string out = (dir / "out").string();
-  ASSERT_EQ(e2e::run_cli("run -q " + q(recipe) + " --out " + q(out)).code, 0);
+  ASSERT_EQ(e2e::run_cli("run -q --no-serials " + q(recipe) + " --out " + q(out)).code, 0);
   const std::string capture_before = e2e::slurp(dir / "out" / "capture.csv");
   const std::string report_before = e2e::slurp(dir / "out" / "report.json");
   // A second rig, so that the second run's capture differs from the first's.
   auto rig = e2e::read_json(e2e::fixture("rigs/paper_sim.json"));
   rig["seed"] = 77;
   std::ofstream(dir / "rig2.json") << rig.dump(2);
-  const auto again = e2e::run_cli("run -q " + q(recipe) + " --rig " + q((dir / "rig2.json").string()) + " --out " + q(out));
+  const auto again = e2e::run_cli("run -q --no-serials " + q(recipe) + " --rig " + q((dir / "rig2.json").string()) + " --out " + q(out));
   EXPECT_EQ(again.code, 2) << again.out;
   EXPECT_NE(again.out.find("holds an earlier run's report.json; use --overwrite"), std::string::npos) << again.out;
   EXPECT_NE(again.out.find("nothing was moved"), std::string::npos) << again.out;
   EXPECT_TRUE(e2e::slurp(dir / "out" / "capture.csv") == capture_before);
   EXPECT_TRUE(e2e::slurp(dir / "out" / "report.json") == report_before);
 
-  const auto over = e2e::run_cli("run -q " + q(recipe) + " --rig " + q((dir / "rig2.json").string()) + " --out " +
+  const auto over = e2e::run_cli("run -q --no-serials " + q(recipe) + " --rig " + q((dir / "rig2.json").string()) + " --out " +
                                  q(out) + " --overwrite");
   EXPECT_EQ(over.code, 0) << over.out;
   EXPECT_TRUE(e2e::slurp(dir / "out" / "earlier" / "capture.csv") == capture_before);
@@ -97,7 +97,7 @@ TEST(RunFolder, Defect3_AnEarlierRunsOutputsAreRefusedOrMovedAsideNeverOverwritt
   EXPECT_EQ(e2e::folder_invariants(dir / "out"), "");
   EXPECT_EQ(e2e::folder_invariants(dir / "out" / "earlier"), "");
   // A third run moves the second's outputs to the next free name.
-  ASSERT_EQ(e2e::run_cli("run -q " + q(recipe) + " --out " + q(out) + " --overwrite").code, 0);
+  ASSERT_EQ(e2e::run_cli("run -q --no-serials " + q(recipe) + " --out " + q(out) + " --overwrite").code, 0);
   EXPECT_TRUE(fs::exists(dir / "out" / "earlier-2" / "capture.csv"));
   EXPECT_TRUE(e2e::slurp(dir / "out" / "earlier" / "capture.csv") == capture_before);
 }
@@ -111,11 +111,11 @@ TEST(RunFolder, Defect4_ACaptureSymlinkIsNeverFollowed) {
   std::ofstream(target) << "not a capture\n";
   fs::create_directories(dir / "out");
   fs::create_symlink(target, dir / "out" / "capture.csv");
-  const auto r = e2e::run_cli("run -q " + q(recipe) + " --out " + q((dir / "out").string()));
+  const auto r = e2e::run_cli("run -q --no-serials " + q(recipe) + " --out " + q((dir / "out").string()));
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("capture.csv is a symlink; it is not followed"), std::string::npos) << r.out;
   EXPECT_EQ(e2e::slurp(target), "not a capture\n");
-  const auto o = e2e::run_cli("run -q " + q(recipe) + " --out " + q((dir / "out").string()) + " --overwrite");
+  const auto o = e2e::run_cli("run -q --no-serials " + q(recipe) + " --out " + q((dir / "out").string()) + " --overwrite");
   EXPECT_EQ(o.code, 0) << o.out;
   EXPECT_EQ(e2e::slurp(target), "not a capture\n");
   EXPECT_TRUE(fs::is_symlink(dir / "out" / "earlier" / "capture.csv"));
@@ -142,7 +142,7 @@ namespace {
 nlohmann::json signal_mid_run(const fs::path& dir, int sig, int* code) {
   const std::string recipe = recipe_with_samples(dir, 20000);
   e2e::Spawn s;
-  s.args = {"run", "-q", recipe, "--out", (dir / "out").string()};
+  s.args = {"run", "--no-serials", "-q", recipe, "--out", (dir / "out").string()};
   const pid_t pid = e2e::spawn(s);
   const auto capture = dir / "out" / "capture.csv";
   for (int i = 0; i < 6000 && (!fs::exists(capture) || e2e::count_lines(capture) < 2); ++i) usleep(10'000);
@@ -177,7 +177,7 @@ TEST(RunFolder, Defect9_AClosedStdoutPipeAbortsWithAReportAndTheMotorOff) {
   const std::string recipe = recipe_with_samples(dir, 2000);
   const std::string launcher = TUMBLERIG_LAUNCHER;
   const auto r = e2e::run_shell("bash -c " + q(std::string("set -o pipefail; ") + (launcher.empty() ? "" : launcher + " ") +
-                                              TUMBLERIG_BINARY + " run " + recipe + " --out " + (dir / "out").string() +
+                                              TUMBLERIG_BINARY + " run --no-serials " + recipe + " --out " + (dir / "out").string() +
                                               " 2>/dev/null | head -1 >/dev/null; echo rc=${PIPESTATUS[0]}"));
   EXPECT_NE(r.out.find("rc=130"), std::string::npos) << r.out;
   ASSERT_TRUE(fs::exists(dir / "out" / "report.json")) << r.out;

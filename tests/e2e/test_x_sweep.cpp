@@ -177,7 +177,7 @@ TEST(XSweep, EolXyzFixtureValidatesRunsAndAnalyzes) {
   const auto v = e2e::run_cli("validate " + e2e::q(recipe));
   EXPECT_EQ(v.code, 0) << v.out;
   EXPECT_NE(v.out.find("8 devices, 3 segments, 72 stops"), std::string::npos) << v.out;
-  const auto r = e2e::run_cli("run " + e2e::q(recipe) + " --out " + e2e::q((dir / "run").string()) + " -q");
+  const auto r = e2e::run_cli("run --no-serials " + e2e::q(recipe) + " --out " + e2e::q((dir / "run").string()) + " -q");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("X: |g| std"), std::string::npos) << r.out;
   const auto j = e2e::read_json(dir / "run" / "report.json");

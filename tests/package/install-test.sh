@@ -68,7 +68,7 @@ echo "package-test: $version"
 # /root/station: a folder of its own, and no source tree exists in the chroot at all.
 rc=0
 in_chroot 'mkdir -p /root/station && cd /root/station &&
-           tumblerig run -q /usr/share/tumblerig/examples/recipes/eol_8dut.json --out run' || rc=$?
+           tumblerig run -q --no-serials /usr/share/tumblerig/examples/recipes/eol_8dut.json --out run' || rc=$?
 ((rc == 0)) || tr_die "tumblerig run exited $rc, expected 0 (every DUT PASS)"
 report=$root/root/station/run/report.json
 outcome=$(jq -r .outcome "$report")
