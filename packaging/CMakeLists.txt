@@ -1,6 +1,6 @@
 # Installation layout and the Debian package (cpack -G DEB); README "Installing".
 #   bin/tumblerig                                 the program (app/CMakeLists.txt installs it)
-#   share/tumblerig/schemas/*.schema.json         recipe, rig config and report formats
+#   share/tumblerig/schemas/*.schema.json         recipe, rig config, report and per-DUT record formats
 #   share/tumblerig/examples/{recipes,rigs}/      the fixtures, to start a station's own files from
 #   lib/udev/rules.d/60-tumblerig.rules           /dev/gpiochip* to group gpio, /dev/i2c-* to i2c
 # The program reads none of these at run time (recipes and rig configs are given on the command
