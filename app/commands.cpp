@@ -232,14 +232,7 @@ int cmd_run(const Options& o) {
     // The station could not be built (missing GPIO chip, bus, permissions): nothing moved.
     spdlog::error("station: {}", e.what());
     auto r = sequencer::new_record(in.recipe, in.rig.kind, in.rig.station);
-    r.identity = identity;
-    for (const auto& spec : in.recipe.devices) {  // nothing was tested: the sockets, no per-DUT records
-      sequencer::DeviceRecord d;
-      d.spec = spec;
-      d.identity = duts.at(spec.id);
-      d.error = "not tested: the station was not built";
-      r.devices.push_back(std::move(d));
-    }
+    r.identity = identity;  // no devices were tested: no per-DUT records
     r.outcome = sequencer::Outcome::error;
     r.error = std::string("station: ") + e.what() + "; nothing was moved";
     deliver(r, dir, o);
