@@ -107,7 +107,9 @@ TEST(DutIdentity, SerialOptionsGiveOneRecordPerDutMatchingTheReport) {
     const bool mpu = dev["model"] == "mpu9250";
     EXPECT_EQ(rec["chip"]["who_am_i"], mpu ? "0x71" : "0x68");
     EXPECT_EQ(rec["chip"]["factory_trim"].is_array(), mpu);
-    if (mpu) EXPECT_EQ(rec["chip"]["factory_trim"], dev["self_test"]["factory_trim"]);
+    if (mpu) {
+      EXPECT_EQ(rec["chip"]["factory_trim"], dev["self_test"]["factory_trim"]);
+    }
   }
   EXPECT_EQ(report["dut_records"].size(), 8u);
 }
