@@ -48,6 +48,8 @@ nlohmann::json normalise_report(nlohmann::json j) {
   for (const char* k : {"started_utc", "finished_utc"})
     if (j.contains(k)) j[k] = "<utc>";
   j["recipe_file"] = fs::path(j["recipe_file"].get<std::string>()).filename().string();
+  if (j.contains("inputs"))  // a rig config's path depends on where the tree is; its hash does not
+    j["inputs"]["rig_config"] = fs::path(j["inputs"]["rig_config"].get<std::string>()).filename().string();
   if (j["rig"]["kind"] == "recorded")  // the station of an analysis is the capture's path
     j["rig"]["station"] = fs::path(j["rig"]["station"].get<std::string>()).filename().string();
   return j;
