@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include <spdlog/spdlog.h>
 
 #include "config/recipe_parser.hpp"
@@ -187,13 +189,17 @@ std::vector<station::Part> population(const config::Recipe& recipe, int per_kind
 }
 
 Screened screen(const config::Recipe& recipe, const std::vector<station::Part>& parts, uint64_t seed) {
-  const auto out = std::filesystem::temp_directory_path() / "tumblerig-screening-power";
+  // One scratch folder per process: ctest runs screening_power_bar and screening_power_fast at
+  // once, and two populations in one folder would collide on its capture.csv.
+  const auto out = std::filesystem::temp_directory_path() / ("tumblerig-screening-power-" + std::to_string(::getpid()));
   std::filesystem::create_directories(out);
   const auto res = station::screen_population(recipe, parts, seed, out.string(), [&](size_t done, size_t n) {
     std::fprintf(stderr, "\r  %s, seed %llu: screened %zu / %zu parts", recipe.name.c_str(),
                  static_cast<unsigned long long>(seed), done, n);
   });
   std::fprintf(stderr, "\n");
+  std::error_code ec;
+  std::filesystem::remove_all(out, ec);  // scratch only: the figures are in `res`
   Screened s;
   s.recipe = recipe.name;
   s.seed = seed;
