@@ -41,7 +41,8 @@ int main(int argc, char** argv) {
   run->add_flag("--write-offsets", o.write_offsets,
                 "Write the measured offsets into MPU-9250 offset registers and verify them");
   run->add_option("--serial", o.serials, "SOCKET=SERIAL: the serial of the part in a socket (repeatable); socket "
-                                         "labels from the rig config's sockets, else the recipe's device ids");
+                                         "labels from the rig config's sockets, else the recipe's device ids")
+      ->allow_extra_args(false);  // one SOCKET=SN per --serial: a recipe path after it stays the recipe
   run->add_option("--serials", o.serials_file, "CSV file with the header socket,serial and one SOCKET,SERIAL per line");
   run->add_flag("--no-serials", o.no_serials,
                 "A lab run: no serials, no per-DUT records (without serials, a terminal is asked, else exit 2)");

@@ -242,3 +242,12 @@ TEST(DutIdentity, PromptInputEndsIsExit2) {
   const auto r = e2e::run_shell("printf 'SN1\\nSN2\\n' | script -qec \"" + cmd + "\" /dev/null");
   expect_refused(r, out, {"no serial for socket dut3: input ended at the prompt"});
 }
+
+// Each --serial takes one SOCKET=SN: the recipe path after the options is still the recipe.
+TEST(DutIdentity, SerialOptionsBeforeTheRecipe) {
+  const auto dir = e2e::fresh_dir("dut-serial-first");
+  const auto out = dir / "run";
+  const auto r = e2e::run_cli("run -q" + serial_args(8) + " " + q(kRecipe) + " --out " + q(out.string()) + " </dev/null");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(records_in(out).size(), 8u);
+}
