@@ -14,8 +14,10 @@ case ${1:-} in
   *) tr_die "unknown argument '$1'" "usage: scripts/setup.sh [--tests]" ;;
 esac
 
+# libsoci-dev: the results store (SQLite and PostgreSQL backends); its headers include Boost's
+# (Debian's package does not depend on libboost-dev) and <sqlite3.h>.
 build_packages=(g++ cmake make pkg-config libeigen3-dev nlohmann-json3-dev libspdlog-dev libcli11-dev
-                libgpiod-dev git)
+                libgpiod-dev git libsoci-dev libboost-dev libsqlite3-dev)
 test_packages=(libgtest-dev libgmock-dev python3-jsonschema)
 
 packages=("${build_packages[@]}")
