@@ -25,6 +25,9 @@
 #include "sequencer/run_folder.hpp"
 #include "sequencer/screening.hpp"
 #include "station/build_station.hpp"
+#include "store/db_sink.hpp"
+#include "store/queue.hpp"
+#include "store/retest.hpp"
 
 namespace tr::app {
 
@@ -128,6 +131,12 @@ void print_outcome(const sequencer::RunRecord& r, const std::string& timing) {
   fmt::print("outcome {}{}  report: {}\n", sequencer::to_string(r.outcome), timing,
              r.written_to.empty() ? "(not written)" : r.written_to);
   if (!r.error.empty()) fmt::print("error: {}\n", r.error);
+  if (r.store && r.store->status == "written")
+    fmt::print("store: written to {} ({} DUT tests)\n", r.store->db, r.store->dut_tests);
+  else if (r.store && r.store->status == "queued")
+    fmt::print("store: QUEUED, not in {} ({}); `tumblerig db sync` uploads it\n", r.store->db, r.store->error);
+  else if (r.store)
+    fmt::print("store: nothing stored ({})\n", r.store->error);
   std::fflush(stdout);
 }
 
@@ -172,7 +181,76 @@ void print_analysis_verdicts(const sequencer::RunRecord& r) {
   print_outcome(r, "");
 }
 
+std::string store_locator(const Options& o, const config::RigConfig& rig) { return o.db.empty() ? rig.store.db : o.db; }
+
+// Where this station's queued runs are: ./runs (the default run folders) and the folder --out's
+// run folder sits in.
+std::vector<std::string> queue_roots(const Options& o) {
+  std::vector<std::string> roots{"runs"};
+  if (!o.out.empty()) roots.push_back(fs::path(o.out).lexically_normal().parent_path().string());
+  for (auto& r : roots)
+    if (r.empty()) r = ".";
+  return roots;
+}
+
+// The retest policy (issue 11 item 4), before anything moves: each serial's earlier tests from the
+// store and the queue give its attempt number; a serial that passed (without --retest) or that
+// was tested retest.max_attempts times already is refused. A store that cannot be reached does
+// not stop the line: the queue alone counts, and the records say the attempt is not confirmed.
+std::string apply_retest_policy(const Options& o, const Inputs& in, std::map<std::string, sequencer::DutIdentity>& duts) {
+  std::unique_ptr<store::Store> db;
+  try {
+    db = store::Store::open(store_locator(o, in.rig));
+  } catch (const std::exception& e) {
+    spdlog::warn("results store: {}; attempt numbers count only this station's queue (not confirmed)", e.what());
+  }
+  std::vector<std::string> serials;
+  for (const auto& [id, d] : duts)
+    if (!d.serial.empty()) serials.push_back(d.serial);
+  const auto earlier = store::earlier_tests(db.get(), serials, queue_roots(o));
+  const int max = in.recipe.retest.max_attempts;
+  for (auto& [id, d] : duts) {
+    if (d.serial.empty()) continue;
+    const auto& e = earlier.at(d.serial);
+    if (e.passed && !o.retest)
+      return fmt::format("serial {} (socket {}) already passed ({} earlier test{}): pass --retest to test it again",
+                         d.serial, d.socket_label, e.tests, e.tests == 1 ? "" : "s");
+    if (e.tests >= max)
+      return fmt::format("serial {} (socket {}) was tested {} times already: the recipe's retest.max_attempts is {}",
+                         d.serial, d.socket_label, e.tests, max);
+    d.attempt = e.tests + 1;
+    d.attempt_confirmed = db != nullptr;
+  }
+  return "";
+}
+
 }  // namespace
+
+int cmd_db_sync(const Options& o) {
+  std::string loc = o.db;
+  if (loc.empty()) {
+    try {
+      loc = (o.rig.empty() ? config::default_sim_rig() : config::load_rig_config(o.rig)).store.db;
+    } catch (const config::ConfigError& e) {
+      std::cerr << e.what() << '\n';
+      return kExitInvalidInput;
+    }
+  }
+  const std::vector<std::string> roots = o.sync_dirs.empty() ? std::vector<std::string>{"runs"} : o.sync_dirs;
+  std::unique_ptr<store::Store> db;
+  try {
+    db = store::Store::open(loc);
+  } catch (const std::exception& e) {
+    std::cerr << e.what() << "\nnothing was uploaded; the queue is unchanged.\n";
+    return sequencer::kExitError;
+  }
+  const auto res = store::sync_pending(*db, roots);
+  for (const auto& e : res.errors) std::cerr << "db sync: " << e << '\n';
+  fmt::print("db sync: {} run{} uploaded into {} ({} runs, {} DUT tests, {} measurements, {} stops inserted); {} still queued\n",
+             res.uploaded, res.uploaded == 1 ? "" : "s", store::redacted(db->locator()), res.inserted.runs,
+             res.inserted.dut_tests, res.inserted.measurements, res.inserted.stops, res.failed);
+  return res.failed ? sequencer::kExitError : sequencer::kExitPass;
+}
 
 int cmd_validate(const Options& o) {
   try {
@@ -202,6 +280,8 @@ int cmd_run(const Options& o) {
     Prompt prompt;
     if (::isatty(STDIN_FILENO)) prompt = {&std::cin, &std::cerr};
     duts = assign_serials(in.recipe, in.rig, {o.serials, o.serials_file, o.no_serials}, prompt);
+    if (!o.no_serials)
+      if (const std::string why = apply_retest_policy(o, in, duts); !why.empty()) throw SerialError(why);
   } catch (const config::ConfigError& e) {
     std::cerr << e.what() << "\nnothing was moved.\n";
     return kExitInvalidInput;
@@ -215,8 +295,11 @@ int cmd_run(const Options& o) {
     return kExitInvalidInput;
   }
   const auto extra = extra_sinks(o);
+  // The store after report.json: a lab run's report says nothing was stored, and never opens it.
+  const auto db_sink = store::db_sink(store_locator(o, in.rig), dir);
   sequencer::RunOptions opt;
   opt.out_dir = dir;
+  opt.sinks.push_back(db_sink.get());
   for (const auto& s : extra) opt.sinks.push_back(s.get());
   if (!o.capture_mode.empty())
     opt.capture_mode = o.capture_mode == "fifo" ? sequencer::CaptureMode::fifo : sequencer::CaptureMode::poll;

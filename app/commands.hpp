@@ -25,6 +25,10 @@ struct Options {
   std::string serials_file;          // --serials FILE
   bool no_serials = false;           // --no-serials: a lab run
   std::string operator_name, lot;
+  // the results store (store/store.hpp): --db overrides the rig config's store.db
+  std::string db;
+  bool retest = false;                 // run: test a serial that already passed
+  std::vector<std::string> sync_dirs;  // db sync: where queued run folders are (default ./runs)
 };
 
 int cmd_run(const Options& o);
@@ -35,5 +39,6 @@ int cmd_home(const Options& o);
 int cmd_jog(const Options& o);
 int cmd_limits(const Options& o);
 int cmd_design(const Options& o);
+int cmd_db_sync(const Options& o);
 
 }  // namespace tr::app

@@ -6,6 +6,7 @@
 //   tumblerig limits RECIPE [--parts N] [--false-reject A] [--seed S]
 //   tumblerig design RECIPE [--u-fraction F] [--cross-u-fraction F] [--noise-u-fraction F]
 //                           [--nack-escape P] [--out FILE] [--name NAME] [--parts N]
+//   tumblerig db sync [DIR...] [--db LOC] [--rig RIG]
 //   tumblerig probe [--rig RIG] [--recipe RECIPE] | home --rig RIG | jog --rig RIG --axis NAME --deg D
 // Exit codes: sequencer/exit_codes.hpp.
 #include <CLI/CLI.hpp>
@@ -48,6 +49,8 @@ int main(int argc, char** argv) {
                 "A lab run: no serials, no per-DUT records (without serials, a terminal is asked, else exit 2)");
   run->add_option("--operator", o.operator_name, "Who runs the station (into report and per-DUT records)");
   run->add_option("--lot", o.lot, "The lot (batch) the parts come from (into report and per-DUT records)");
+  run->add_option("--db", o.db, "Results store: a SQLite path or a postgresql:// URI (default: the rig config's store.db)");
+  run->add_flag("--retest", o.retest, "Test a serial that already passed (within the recipe's retest.max_attempts)");
 
   auto* validate = app.add_subcommand("validate", "Check a recipe (and rig config) without touching the rig");
   validate->add_option("recipe", o.recipe, "Recipe JSON")->required();
@@ -97,6 +100,13 @@ int main(int argc, char** argv) {
   design->add_option("--parts", o.parts, "In-spec parts per model for its limits (default 500; 0: keep the input's)");
   design->add_option("--seed", o.seed, "Seed of the limits' population (default 2026)");
 
+  auto* db = app.add_subcommand("db", "The results store");
+  db->require_subcommand(1);
+  auto* db_sync = db->add_subcommand("sync", "Upload the queued runs (store.pending) into the store and clear them");
+  db_sync->add_option("dirs", o.sync_dirs, "Folders holding queued run folders (default: ./runs)");
+  db_sync->add_option("--db", o.db, "Results store (default: the rig config's store.db)");
+  db_sync->add_option("--rig", o.rig, "Rig config JSON whose store.db to use");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -114,5 +124,6 @@ int main(int argc, char** argv) {
   if (*jog) return tr::app::cmd_jog(o);
   if (*limits) return tr::app::cmd_limits(o);
   if (*design) return tr::app::cmd_design(o);
+  if (*db_sync) return tr::app::cmd_db_sync(o);
   return tr::sequencer::kExitInvalidInput;
 }

@@ -178,6 +178,11 @@ std::string to_string(GravitySource s);  // "recipe" | "somigliana"
 
 // What a production line knows about the parts before they are screened (issue 11): which part
 // this recipe screens, and what its serial numbers look like.
+// How often a serial may be tested (issue 11 retest policy; app/commands.cpp asks the store).
+struct RetestConfig {
+  int max_attempts = 3;  // tests of one serial, the first included
+};
+
 struct DutConfig {
   // ECMAScript regex the whole serial must match (std::regex_match); none = any non-empty serial.
   std::optional<std::string> serial_pattern;
@@ -199,6 +204,7 @@ struct Recipe {
   SpecConfig spec;  // parameter checks: bias, sensitivity and noise per axis against the datasheet
   std::array<std::optional<OffsetStop>, 3> offset_stops;  // x, y, z; empty = automatic
   DutConfig dut;
+  RetestConfig retest;
 };
 
 }  // namespace tr::config

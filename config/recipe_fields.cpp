@@ -279,6 +279,20 @@ const Table& dut_table() {
   return t;
 }
 
+const Table& retest_table() {
+  static const Table t{
+      "retest", "How often one serial may be tested (issue 11): the results store counts its earlier tests.",
+      {
+          field(&RetestConfig::max_attempts,
+                {.key = "max_attempts", .type = Type::integer, .range = Range::closed(1, 100), .default_text = "3",
+                 .description = "Tests of one serial, the first included: a serial tested this often already is "
+                                "refused before anything moves (exit 2). A serial that passed is refused unless "
+                                "--retest."}),
+      },
+      defaults_from<RetestConfig>()};
+  return t;
+}
+
 const Table& site_table() {
   static const Table t{
       "site", "Where the rig stands (for local gravity).",
@@ -351,6 +365,8 @@ const Table& recipe_table() {
           object_field(&Recipe::dut, {.key = "dut", .default_text = "no pattern, no part number",
                                       .description = "The parts' identity: serial pattern and part number.",
                                       .table = &dut_table()}),
+          object_field(&Recipe::retest, {.key = "retest", .default_text = "max_attempts 3",
+                                         .description = "The retest policy.", .table = &retest_table()}),
       },
       defaults_from<Recipe>()};
   return t;
@@ -359,7 +375,8 @@ const Table& recipe_table() {
 std::vector<const Table*> recipe_tables() {
   return {&recipe_table(), &device_table(), &segment_table(), &capture_table(), &limits_table(),
           &calibration_table(), &spec_table(), &spec_mpu9250_table(),
-          &spec_lsm9ds1_table(), &offset_stops_table(), &offset_stop_table(), &site_table(), &dut_table()};
+          &spec_lsm9ds1_table(), &offset_stops_table(), &offset_stop_table(), &site_table(), &dut_table(),
+          &retest_table()};
 }
 
 }  // namespace tr::config

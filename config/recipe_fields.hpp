@@ -18,6 +18,7 @@ const Table& offset_stops_table(); // offset_stops: x, y, z
 const Table& site_table();         // site: latitude_deg, height_m
 const Table& offset_stop_table();  // offset_stops.x and its siblings
 const Table& dut_table();          // dut: serial_pattern, part_number
+const Table& retest_table();       // retest: max_attempts
 
 // Every recipe table, in the order the README lists them.
 std::vector<const Table*> recipe_tables();

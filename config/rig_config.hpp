@@ -107,6 +107,11 @@ struct SocketConfig {
   int number = 0;     // 1-based position, for per-socket yield
 };
 
+// Where the station's results go (issue 11, store/store.hpp).
+struct StoreConfig {
+  std::string db = "./tumblerig.db";  // a SQLite path or a postgresql:// URI / libpq keyword string
+};
+
 struct RigConfig {
   std::string source;  // file path or "<built-in>"
   std::string kind = "sim";  // "sim" | "linux"
@@ -117,6 +122,7 @@ struct RigConfig {
   std::vector<std::pair<std::string, std::string>> buses;  // name -> device path (linux); default /dev/<name>
   SimWorldConfig sim;
   std::vector<SocketConfig> sockets;  // empty: each recipe device is its own socket (dut_socket())
+  StoreConfig store;
 };
 
 }  // namespace tr::config

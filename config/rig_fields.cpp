@@ -334,15 +334,32 @@ const Table& rig_table() {
            .description = "The fixture's device positions; every recipe device must sit in one. Labels and "
                           "numbers are unique.",
            .table = &socket_table()},
+          object_field(&R::store, {.key = "store", .default_text = "db \"./tumblerig.db\"",
+                                  .description = "The results store.", .table = &store_table()}),
       },
       defaults_from<R>()};
+  return t;
+}
+
+const Table& store_table() {
+  static const Table t{
+      "store", "Where the station's results go (issue 11): the database `tumblerig run` and `db sync` write.",
+      {
+          field(&StoreConfig::db,
+                {.key = "db", .type = Type::string, .min_length = 1,
+                 .expected = "a SQLite file path or a postgresql:// URI", .default_text = "\"./tumblerig.db\"",
+                 .description = "The results store: a SQLite file (created when its folder exists) or a PostgreSQL "
+                                "connection string (postgresql://… URI or libpq keywords \"host=… dbname=…\"). "
+                                "--db overrides it."}),
+      },
+      defaults_from<StoreConfig>()};
   return t;
 }
 
 std::vector<const Table*> rig_tables() {
   return {&rig_table(),        &axis_table(),         &line_table(),           &sim_device_table(),
           &sim_faults_table(), &stuck_fault_table(), &saturation_fault_table(),
-          &sim_world_table(),  &socket_table()};
+          &sim_world_table(),  &socket_table(),        &store_table()};
 }
 
 }  // namespace tr::config

@@ -14,6 +14,7 @@ const Table& stuck_fault_table();       // devices[].faults.stuck
 const Table& saturation_fault_table();  // devices[].faults.saturation
 const Table& sim_world_table();   // the "sim" object
 const Table& socket_table();      // sockets[]: the fixture's device positions
+const Table& store_table();       // store: the results database
 
 // Every rig table, in the order the README lists them.
 std::vector<const Table*> rig_tables();

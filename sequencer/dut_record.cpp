@@ -33,6 +33,7 @@ json dut_record_json(const RunRecord& r, const DeviceRecord& d) {
   j["operator"] = or_null(r.identity.operator_name);
   j["lot"] = or_null(r.identity.lot);
   j["attempt"] = d.identity.attempt;
+  if (!d.identity.attempt_confirmed) j["attempt_confirmed"] = false;
   j["started_utc"] = iso8601_utc(r.started.value());
   j["finished_utc"] = r.finished ? json(iso8601_utc(*r.finished)) : json(nullptr);
   j["outcome"] = to_string(d.outcome);

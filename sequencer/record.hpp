@@ -82,9 +82,11 @@ struct DutIdentity {
   std::string serial;  // empty with --no-serials (a lab run: no per-DUT record)
   std::string socket_label;
   int socket_number = 0;
-  // The how-many-th test of this serial. Always 1 until the results store counts earlier attempts
-  // (issue 11, retest policy); a field now so the per-DUT record's layout does not change then.
+  // The how-many-th test of this serial: 1 + its earlier tests in the results store and in this
+  // station's queue (app/retest.hpp).
   int attempt = 1;
+  // false when the store could not be asked before the run: the attempt counts only the queue.
+  bool attempt_confirmed = true;
 };
 
 struct DeviceRecord {
@@ -172,6 +174,14 @@ struct RunIdentity {
   std::optional<std::string> rig_sha256;  // of its canonical JSON; none for the built-in rig
 };
 
+// What became of the run's rows in the results store (issue 11; store/db_sink.hpp).
+struct StoreRecord {
+  std::string status;  // "written" | "queued" (db sync uploads it later) | "not stored" (a lab run)
+  std::string db;      // the store's locator, its password redacted; empty when not stored
+  std::string error;   // why queued, or why not stored
+  long long dut_tests = 0;  // rows inserted by this run's upload
+};
+
 struct RunRecord {
   std::string recipe_name, recipe_file;
   RunIdentity identity;
@@ -193,6 +203,7 @@ struct RunRecord {
   std::string written_to;                  // report.json, or its fallback
   std::vector<std::string> dut_records;    // the per-DUT records written, relative to the run folder
   std::vector<std::string> output_errors;  // outputs that could not be written
+  std::optional<StoreRecord> store;        // set by the DB sink (tumblerig run), after report.json
 };
 
 // A record for `recipe`, before anything has run.

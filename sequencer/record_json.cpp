@@ -312,6 +312,11 @@ json to_json(const RunRecord& r) {
     j["capture"] = {{"file", r.capture->file}, {"rows", r.capture->rows}, {"bytes", r.capture->bytes}, {"fnv1a64", hash}};
   }
   if (!r.dut_records.empty()) j["dut_records"] = r.dut_records;
+  if (r.store) {
+    j["store"] = {{"status", r.store->status}, {"db", r.store->db.empty() ? json(nullptr) : json(r.store->db)}};
+    if (!r.store->error.empty()) j["store"]["error"] = r.store->error;
+    if (r.store->status == "written") j["store"]["dut_tests"] = r.store->dut_tests;
+  }
   j["summary"] = summary_json(r.devices);
   j["devices"] = json::array();
   for (const auto& d : r.devices) j["devices"].push_back(device_json(d));

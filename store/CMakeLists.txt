@@ -11,5 +11,5 @@ find_package(SQLite3 REQUIRED)
 
 tr_library(tr_store)
 target_include_directories(tr_store SYSTEM PUBLIC ${SOCI_INCLUDE_DIR})
-target_link_libraries(tr_store PUBLIC ${SOCI_CORE_LIBRARY}
+target_link_libraries(tr_store PUBLIC ${SOCI_CORE_LIBRARY} tr_sequencer tr_config nlohmann_json::nlohmann_json
                       PRIVATE ${SOCI_SQLITE3_LIBRARY} ${SOCI_POSTGRESQL_LIBRARY} SQLite::SQLite3)

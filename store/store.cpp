@@ -134,3 +134,24 @@ void Store::migrate() {
 }
 
 }  // namespace tr::store
+
+namespace tr::store {
+
+WriteTransaction::WriteTransaction(Store& s) : sql_(s.session()) {
+  sql_ << (s.backend() == Backend::sqlite ? "BEGIN IMMEDIATE" : "BEGIN");
+}
+
+WriteTransaction::~WriteTransaction() {
+  if (!open_) return;
+  try {
+    sql_ << "ROLLBACK";
+  } catch (...) {  // the connection is gone: the server rolls back on its own
+  }
+}
+
+void WriteTransaction::commit() {
+  sql_ << "COMMIT";
+  open_ = false;
+}
+
+}  // namespace tr::store

@@ -62,3 +62,23 @@ class Store {
 };
 
 }  // namespace tr::store
+
+namespace tr::store {
+
+// A write transaction: BEGIN IMMEDIATE on SQLite (the file's write lock taken up front, so two
+// writers wait on busy_timeout instead of deadlocking on a lock upgrade), BEGIN on PostgreSQL.
+// Rolled back unless commit() was called.
+class WriteTransaction {
+ public:
+  explicit WriteTransaction(Store& s);
+  ~WriteTransaction();
+  void commit();
+  WriteTransaction(const WriteTransaction&) = delete;
+  WriteTransaction& operator=(const WriteTransaction&) = delete;
+
+ private:
+  soci::session& sql_;
+  bool open_ = true;
+};
+
+}  // namespace tr::store

@@ -353,7 +353,8 @@ def check_dut_record():
         for i in range(1, 9):
             serials += ["--serial", f"dut{i}=SN{i:04d}"]
         r = subprocess.run(TUMBLERIG + ["run", os.path.join(SRC, "fixtures/recipes/eol_8dut.json"), "--out", out, "-q",
-                                        "--operator", "anna", "--lot", "L1"] + serials,
+                                        "--operator", "anna", "--lot", "L1",
+                                        "--db", os.path.join(tmp, "store.db")] + serials,
                            capture_output=True, text=True, stdin=subprocess.DEVNULL)
         if r.returncode != 0:
             fail(f"tumblerig run exited {r.returncode}: {r.stderr}")

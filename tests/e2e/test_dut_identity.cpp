@@ -61,7 +61,7 @@ TEST(DutIdentity, SerialOptionsGiveOneRecordPerDutMatchingTheReport) {
   const auto dir = e2e::fresh_dir("dut-serial");
   const std::string recipe = recipe_with_dut(dir);
   const auto out = dir / "run";
-  const auto r = e2e::run_cli("run -q " + q(recipe) + " --out " + q(out.string()) + serial_args(8) +
+  const auto r = e2e::run_cli("run -q " + q(recipe) + " --out " + q(out.string()) + " --db " + q(out.string() + ".db") + serial_args(8) +
                               " --operator anna --lot L-42 </dev/null");
   ASSERT_EQ(r.code, 0) << r.out;
   const json report = e2e::read_json(out / "report.json");
@@ -130,7 +130,7 @@ TEST(DutIdentity, SerialsFileWithTheRigsSocketsAndItsHash) {
                                         "S6,P-806\nS7,P-807\nS8,P-808\n";
   const auto out = dir / "run";
   const auto r = e2e::run_cli("run -q " + q(kRecipe) + " --rig " + q(rig_path.string()) + " --serials " +
-                              q((dir / "serials.csv").string()) + " --out " + q(out.string()) + " </dev/null");
+                              q((dir / "serials.csv").string()) + " --out " + q(out.string()) + " --db " + q(out.string() + ".db") + " </dev/null");
   ASSERT_EQ(r.code, 0) << r.out;
   const json report = e2e::read_json(out / "report.json");
   EXPECT_EQ(report["inputs"]["rig_config_sha256"], independent_sha256(rig_path.string()));
@@ -149,7 +149,7 @@ TEST(DutIdentity, SerialsFileWithTheRigsSocketsAndItsHash) {
 TEST(DutIdentity, PatternMismatchRefusedBeforeAnythingMoves) {
   const auto dir = e2e::fresh_dir("dut-pattern");
   const auto out = dir / "run";
-  const auto r = e2e::run_cli("run -q " + q(recipe_with_dut(dir)) + " --out " + q(out.string()) + serial_args(7) +
+  const auto r = e2e::run_cli("run -q " + q(recipe_with_dut(dir)) + " --out " + q(out.string()) + " --db " + q(out.string() + ".db") + serial_args(7) +
                               " --serial dut8=XX12 </dev/null");
   expect_refused(r, out, {"socket dut8", "\"XX12\"", "does not match the recipe's dut.serial_pattern \"SN[0-9]{4}\""});
 }
@@ -157,7 +157,7 @@ TEST(DutIdentity, PatternMismatchRefusedBeforeAnythingMoves) {
 TEST(DutIdentity, DuplicateSerialRefused) {
   const auto dir = e2e::fresh_dir("dut-duplicate");
   const auto out = dir / "run";
-  const auto r = e2e::run_cli("run -q " + q(kRecipe) + " --out " + q(out.string()) + serial_args(7) +
+  const auto r = e2e::run_cli("run -q " + q(kRecipe) + " --out " + q(out.string()) + " --db " + q(out.string() + ".db") + serial_args(7) +
                               " --serial dut8=SN0003 </dev/null");
   expect_refused(r, out, {"\"SN0003\" is already the serial of socket", "duplicate"});
 }
@@ -165,16 +165,16 @@ TEST(DutIdentity, DuplicateSerialRefused) {
 TEST(DutIdentity, MissingSerialWithoutTerminalIsExit2) {
   const auto dir = e2e::fresh_dir("dut-missing");
   const auto out = dir / "run";
-  expect_refused(e2e::run_cli("run -q " + q(kRecipe) + " --out " + q(out.string()) + serial_args(6) + " </dev/null"),
+  expect_refused(e2e::run_cli("run -q " + q(kRecipe) + " --out " + q(out.string()) + " --db " + q(out.string() + ".db") + serial_args(6) + " </dev/null"),
                  out, {"no serial for socket(s) dut7, dut8", "--no-serials"});
-  expect_refused(e2e::run_cli("run -q " + q(kRecipe) + " --out " + q(out.string()) + " </dev/null"), out,
+  expect_refused(e2e::run_cli("run -q " + q(kRecipe) + " --out " + q(out.string()) + " --db " + q(out.string() + ".db") + " </dev/null"), out,
                  {"no serial for socket(s) dut1, dut2"});
 }
 
 TEST(DutIdentity, BadSourcesRefused) {
   const auto dir = e2e::fresh_dir("dut-bad-sources");
   const auto out = dir / "run";
-  const std::string run = "run -q " + q(kRecipe) + " --out " + q(out.string());
+  const std::string run = "run -q " + q(kRecipe) + " --out " + q(out.string()) + " --db " + q(out.string() + ".db");
   expect_refused(e2e::run_cli(run + serial_args(8) + " --serial A9=SN1 </dev/null"), out,
                  {"no socket \"A9\" in use; the sockets are dut1, dut2"});
   expect_refused(e2e::run_cli(run + serial_args(8) + " --serial dut1=SN9 </dev/null"), out,
@@ -195,7 +195,7 @@ TEST(DutIdentity, BadSourcesRefused) {
 TEST(DutIdentity, NoSerialsIsALabRunWithoutRecords) {
   const auto dir = e2e::fresh_dir("dut-none");
   const auto out = dir / "run";
-  const auto r = e2e::run_cli("run -q --no-serials " + q(kRecipe) + " --out " + q(out.string()) + " </dev/null");
+  const auto r = e2e::run_cli("run -q --no-serials " + q(kRecipe) + " --out " + q(out.string()) + " --db " + q(out.string() + ".db") + " </dev/null");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_FALSE(fs::exists(out / "duts"));
   const json report = e2e::read_json(out / "report.json");
@@ -216,7 +216,7 @@ TEST(DutIdentity, PromptOnATerminal) {
   for (int i = 1; i <= 8; ++i) input += "SN010" + std::to_string(i) + "\\n";
   const std::string launcher = TUMBLERIG_LAUNCHER;
   const std::string cmd = (launcher.empty() ? "" : launcher + " ") + TUMBLERIG_BINARY + " run -q " + q(recipe) +
-                          " --out " + q(out.string());
+                          " --out " + q(out.string()) + " --db " + q(out.string() + ".db");
   const auto r = e2e::run_shell("printf '" + input + "' | script -qec \"" + cmd + "\" /dev/null");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("serial for socket dut1 (dut1): "), std::string::npos) << r.out;
@@ -238,7 +238,7 @@ TEST(DutIdentity, PromptInputEndsIsExit2) {
   const auto out = dir / "run";
   const std::string launcher = TUMBLERIG_LAUNCHER;
   const std::string cmd = (launcher.empty() ? "" : launcher + " ") + TUMBLERIG_BINARY + " run -q " + q(kRecipe) +
-                          " --out " + q(out.string());
+                          " --out " + q(out.string()) + " --db " + q(out.string() + ".db");
   const auto r = e2e::run_shell("printf 'SN1\\nSN2\\n' | script -qec \"" + cmd + "\" /dev/null");
   expect_refused(r, out, {"no serial for socket dut3: input ended at the prompt"});
 }
@@ -247,7 +247,7 @@ TEST(DutIdentity, PromptInputEndsIsExit2) {
 TEST(DutIdentity, SerialOptionsBeforeTheRecipe) {
   const auto dir = e2e::fresh_dir("dut-serial-first");
   const auto out = dir / "run";
-  const auto r = e2e::run_cli("run -q" + serial_args(8) + " " + q(kRecipe) + " --out " + q(out.string()) + " </dev/null");
+  const auto r = e2e::run_cli("run -q" + serial_args(8) + " " + q(kRecipe) + " --out " + q(out.string()) + " --db " + q(out.string() + ".db") + " </dev/null");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(records_in(out).size(), 8u);
 }

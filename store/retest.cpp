@@ -1,0 +1,44 @@
+#include "store/retest.hpp"
+
+#include <soci/soci.h>
+
+#include "store/queue.hpp"
+#include "store/upload.hpp"
+
+namespace tr::store {
+
+std::map<std::string, EarlierTests> earlier_tests(Store* store, const std::vector<std::string>& serials,
+                                                  const std::vector<std::string>& queue_roots) {
+  std::map<std::string, EarlierTests> out;
+  for (const auto& sn : serials) out[sn];
+  if (store) {
+    for (auto& [sn, e] : out) {
+      long long tests = 0, passes = 0;
+      soci::indicator ind = soci::i_ok;
+      store->session() << "SELECT COUNT(*), SUM(CASE WHEN outcome = 'PASS' THEN 1 ELSE 0 END) FROM dut_tests"
+                          " WHERE serial = :sn",
+          soci::use(sn), soci::into(tests), soci::into(passes, ind);
+      e.tests = static_cast<int>(tests);
+      e.passed = ind == soci::i_ok && passes > 0;
+    }
+  }
+  for (const auto& dir : pending_runs(queue_roots)) {
+    RunDocuments docs;
+    try {
+      docs = read_run_folder(dir);
+    } catch (const std::exception&) {
+      continue;  // db sync will say what is wrong with it; a record it cannot read counts for nothing here
+    }
+    for (const auto& d : docs.duts) {
+      nlohmann::json j = nlohmann::json::parse(d.bytes, nullptr, false);
+      if (j.is_discarded() || !j.contains("serial") || !j["serial"].is_string()) continue;
+      const auto it = out.find(j["serial"].get<std::string>());
+      if (it == out.end()) continue;
+      ++it->second.tests;
+      if (j.value("outcome", "") == "PASS") it->second.passed = true;
+    }
+  }
+  return out;
+}
+
+}  // namespace tr::store
