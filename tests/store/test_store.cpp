@@ -84,3 +84,128 @@ TEST(StoreOpen, AMissingFolderIsAnErrorThatNamesThePath) {
     EXPECT_NE(std::string(e.what()).find(db), std::string::npos) << e.what();
   }
 }
+
+// ---- Upload: the same bodies on SQLite and, when TUMBLERIG_TEST_PG holds a libpq locator, PostgreSQL.
+#include <cstdlib>
+
+#include <nlohmann/json.hpp>
+
+#include "store/upload.hpp"
+
+namespace {
+
+using nlohmann::json;
+
+// A run of `n` DUTs with 2 checks and 3 stops each, as report.json and duts/*.json hold them.
+tr::store::RunDocuments synthetic_run(int n, const std::string& started = "2026-12-12T10:00:00Z") {
+  tr::store::RunDocuments docs;
+  docs.folder = "20261212-100000-eol";
+  json devices = json::array(), records = json::array();
+  for (int i = 1; i <= n; ++i) {
+    const std::string id = "dut" + std::to_string(i);
+    devices.push_back({{"id", id},
+                       {"segments", {{{"axis", "Z"}, {"stops", {{{"angle_deg", 0.0}, {"g_norm_mps2", 9.80}},
+                                                                {{"angle_deg", 90.0}, {"g_norm_mps2", 9.81}},
+                                                                {{"angle_deg", 180.0}, {"g_norm_mps2", nullptr}}}}}}}});
+    const std::string file = "duts/SN" + std::to_string(i) + ".20261212T100000Z.json";
+    records.push_back(file);
+    json d = {{"serial", "SN" + std::to_string(i)}, {"part_number", "ACC-1"}, {"station", "st-A"},
+              {"socket", {{"label", id}, {"number", i}}}, {"operator", "anna"}, {"lot", nullptr},
+              {"attempt", 1}, {"started_utc", started}, {"finished_utc", "2026-12-12T10:05:00Z"},
+              {"outcome", i == 2 ? "FAIL" : "PASS"}, {"marginal", false},
+              {"device", {{"id", id}, {"model", "mpu9250"}}},
+              {"checks", {{{"name", "bias_x"}, {"segment", nullptr}, {"value", 0.01}, {"limit", {-0.6, 0.6}},
+                           {"units", "m/s^2"}, {"comparison", "in"}, {"passed", true}, {"u", 0.002}, {"marginal", false}},
+                          {{"name", "g_norm_std"}, {"segment", "Z"}, {"value", 0.03}, {"limit", 0.05},
+                           {"units", "m/s^2"}, {"comparison", "<="}, {"passed", true}, {"u", nullptr}, {"marginal", true}}}}};
+    docs.duts.push_back({file, d.dump(2)});
+  }
+  docs.report = {{"tool", {{"version", "0.1.0"}}}, {"recipe", "eol"}, {"rig", {{"station", "st-A"}}},
+                 {"inputs", {{"recipe_sha256", std::string(64, 'a')}, {"rig_config_sha256", nullptr}}},
+                 {"operator", "anna"}, {"lot", nullptr}, {"part_number", "ACC-1"},
+                 {"started_utc", started}, {"finished_utc", "2026-12-12T10:05:00Z"}, {"outcome", "FAIL"},
+                 {"devices", devices}, {"dut_records", records}};
+  return docs;
+}
+
+class StoreUpload : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    if (GetParam() == "postgresql") {
+      const char* pg = std::getenv("TUMBLERIG_TEST_PG");
+      if (!pg || !*pg) GTEST_SKIP() << "TUMBLERIG_TEST_PG is unset: no PostgreSQL to test against";
+      locator_ = pg;
+      auto s = Store::open(locator_);  // a clean schema for this test
+      s->session() << "DROP TABLE IF EXISTS stops, measurements, dut_tests, runs, schema_migrations";
+    } else {
+      std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+      for (char& c : name)
+        if (c == '/') c = '_';  // "Case/0": one file name
+      locator_ = scratch(name + ".db").string();
+    }
+    store_ = Store::open(locator_);
+  }
+  std::string locator_;
+  std::unique_ptr<Store> store_;
+};
+
+TEST_P(StoreUpload, EveryRowOnceAndASecondUploadInsertsNothing) {
+  const auto docs = synthetic_run(3);
+  const auto n = tr::store::upload_run(*store_, docs);
+  EXPECT_EQ(n.runs, 1);
+  EXPECT_EQ(n.dut_tests, 3);
+  EXPECT_EQ(n.measurements, 6);
+  EXPECT_EQ(n.stops, 6);  // the stop whose |g| was not computable has no row
+  soci::session& sql = store_->session();
+  std::string key, seg;
+  sql << "SELECT run_key FROM runs", soci::into(key);
+  EXPECT_EQ(key, "st-A/2026-12-12T10:00:00Z/20261212-100000-eol");
+  double lo = 0, hi = 0;
+  soci::indicator lo_ind = soci::i_ok, hi_ind = soci::i_ok, u_ind = soci::i_ok;
+  double u = 0;
+  sql << "SELECT limit_low, limit_high FROM measurements WHERE check_name = 'bias_x' AND dut_test_id ="
+         " (SELECT id FROM dut_tests WHERE serial = 'SN1')", soci::into(lo, lo_ind), soci::into(hi, hi_ind);
+  EXPECT_DOUBLE_EQ(lo, -0.6);
+  EXPECT_DOUBLE_EQ(hi, 0.6);
+  sql << "SELECT limit_low, limit_high, u, segment FROM measurements WHERE check_name = 'g_norm_std' AND dut_test_id ="
+         " (SELECT id FROM dut_tests WHERE serial = 'SN3')", soci::into(lo, lo_ind), soci::into(hi, hi_ind),
+      soci::into(u, u_ind), soci::into(seg);
+  EXPECT_EQ(lo_ind, soci::i_null);
+  EXPECT_DOUBLE_EQ(hi, 0.05);
+  EXPECT_EQ(u_ind, soci::i_null);
+  EXPECT_EQ(seg, "Z");
+  long long fails = 0;
+  sql << "SELECT COUNT(*) FROM dut_tests WHERE outcome = 'FAIL'", soci::into(fails);
+  EXPECT_EQ(fails, 1);
+
+  const auto again = tr::store::upload_run(*store_, docs);
+  EXPECT_EQ(again.runs + again.dut_tests + again.measurements + again.stops, 0);
+  EXPECT_EQ(count(sql, "runs"), 1);
+  EXPECT_EQ(count(sql, "dut_tests"), 3);
+  EXPECT_EQ(count(sql, "measurements"), 6);
+  EXPECT_EQ(count(sql, "stops"), 6);
+}
+
+TEST_P(StoreUpload, AFailureMidRunLeavesNoRowAtAll) {
+  auto docs = synthetic_run(3);
+  json bad = json::parse(docs.duts[2].bytes);
+  bad["checks"][1].erase("comparison");  // the third DUT's second check: after 2 DUTs' rows went in
+  docs.duts[2].bytes = bad.dump();
+  EXPECT_THROW(tr::store::upload_run(*store_, docs), StoreError);
+  for (const char* t : {"runs", "dut_tests", "measurements", "stops"}) EXPECT_EQ(count(store_->session(), t), 0) << t;
+  // and the store is usable afterwards: the good run goes in whole
+  EXPECT_EQ(tr::store::upload_run(*store_, synthetic_run(3)).dut_tests, 3);
+}
+
+TEST_P(StoreUpload, ReopeningAMigratedStoreKeepsItsRows) {
+  tr::store::upload_run(*store_, synthetic_run(2));
+  store_.reset();
+  auto s = Store::open(locator_);
+  EXPECT_EQ(s->schema_version(), 1);
+  EXPECT_EQ(count(s->session(), "schema_migrations"), 1);
+  EXPECT_EQ(count(s->session(), "dut_tests"), 2);
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, StoreUpload, ::testing::Values("sqlite", "postgresql"));
+
+}  // namespace
