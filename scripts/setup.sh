@@ -16,7 +16,9 @@ esac
 
 build_packages=(g++ cmake make pkg-config libeigen3-dev nlohmann-json3-dev libspdlog-dev libcli11-dev
                 libgpiod-dev git)
-test_packages=(libgtest-dev libgmock-dev python3-jsonschema)
+# postgresql: the throwaway cluster of the store tests and benchmark (tests/pg/pg_cluster.sh); sqlite3 and
+# psql (postgresql-client, with postgresql): independent SQL clients the store tests check against.
+test_packages=(libgtest-dev libgmock-dev python3-jsonschema postgresql sqlite3)
 
 packages=("${build_packages[@]}")
 ((with_tests)) && packages+=("${test_packages[@]}")

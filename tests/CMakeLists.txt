@@ -11,6 +11,8 @@ function(tr_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endfunction()
 
+# First: the PostgreSQL fixture and tr_pg_test() that the store tests use.
+add_subdirectory(pg)
 add_subdirectory(hal)
 add_subdirectory(sim)
 add_subdirectory(rig)
