@@ -25,6 +25,13 @@ struct Options {
   std::string serials_file;          // --serials FILE
   bool no_serials = false;           // --no-serials: a lab run
   std::string operator_name, lot;
+  // yield, spc: the results store and which of its DUT tests (lot above is a filter too)
+  std::string db;  // --db: a SQLite path or a postgresql:// URI ("" = the default store)
+  std::string since, station, model;
+  bool json = false;
+  std::string check, segment;  // spc
+  bool segment_given = false;  // --segment '' names the record's null segment
+  int64_t last = 100;          // spc --last N
 };
 
 int cmd_run(const Options& o);
@@ -35,5 +42,7 @@ int cmd_home(const Options& o);
 int cmd_jog(const Options& o);
 int cmd_limits(const Options& o);
 int cmd_design(const Options& o);
+int cmd_yield(const Options& o);
+int cmd_spc(const Options& o);
 
 }  // namespace tr::app

@@ -6,6 +6,8 @@
 //   tumblerig limits RECIPE [--parts N] [--false-reject A] [--seed S]
 //   tumblerig design RECIPE [--u-fraction F] [--cross-u-fraction F] [--noise-u-fraction F]
 //                           [--nack-escape P] [--out FILE] [--name NAME] [--parts N]
+//   tumblerig yield [--since T] [--station S] [--model M] [--lot L] [--db LOC] [--json]
+//   tumblerig spc CHECK [--segment S] [--last N] [--since T] [--station S] [--model M] [--lot L] [--db LOC] [--json]
 //   tumblerig probe [--rig RIG] [--recipe RECIPE] | home --rig RIG | jog --rig RIG --axis NAME --deg D
 // Exit codes: sequencer/exit_codes.hpp.
 #include <CLI/CLI.hpp>
@@ -97,6 +99,25 @@ int main(int argc, char** argv) {
   design->add_option("--parts", o.parts, "In-spec parts per model for its limits (default 500; 0: keep the input's)");
   design->add_option("--seed", o.seed, "Seed of the limits' population (default 2026)");
 
+  // yield and spc read the results store; both take the same filters.
+  const auto store_filters = [&o](CLI::App* c) {
+    c->add_option("--db", o.db, "Results store: a SQLite file or a postgresql:// URI (default ./tumblerig.db)");
+    c->add_option("--since", o.since, "Only DUT tests started at or after this UTC time (YYYY-MM-DD or YYYY-MM-DDTHH:MM:SSZ)");
+    c->add_option("--station", o.station, "Only this station's DUT tests");
+    c->add_option("--model", o.model, "Only this device model's DUT tests (mpu9250, lsm9ds1)");
+    c->add_option("--lot", o.lot, "Only this lot's DUT tests");
+    c->add_flag("--json", o.json, "JSON on stdout instead of the table");
+  };
+  auto* yield = app.add_subcommand(
+      "yield", "Yield from the results store: tested, FPY, LPY, failing checks' Pareto, per socket and station");
+  store_filters(yield);
+  auto* spc = app.add_subcommand(
+      "spc", "SPC of one check over the last N DUT tests: mean, std, Cp/Cpk, I-MR chart, Western Electric rules 1 and 4");
+  spc->add_option("check", o.check, "Check name (as in report.json's checks)")->required();
+  spc->add_option("--segment", o.segment, "The segment (Z, Y, X, all) of a check measured on several");
+  spc->add_option("--last", o.last, "The last N DUT tests with a value (default 100)");
+  store_filters(spc);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -114,5 +135,10 @@ int main(int argc, char** argv) {
   if (*jog) return tr::app::cmd_jog(o);
   if (*limits) return tr::app::cmd_limits(o);
   if (*design) return tr::app::cmd_design(o);
+  if (*yield) return tr::app::cmd_yield(o);
+  if (*spc) {
+    o.segment_given = spc->count("--segment") > 0;
+    return tr::app::cmd_spc(o);
+  }
   return tr::sequencer::kExitInvalidInput;
 }
