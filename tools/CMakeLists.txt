@@ -30,3 +30,11 @@ add_dependencies(tumblerig_analyze_memory tumblerig)
 add_executable(tumblerig_soak soak.cpp)
 target_link_libraries(tumblerig_soak PRIVATE tr_station tr_config)
 target_compile_definitions(tumblerig_soak PRIVATE TUMBLERIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The results store's speed (README "Results store: speed"): yield and spc over 100 000 stored DUT
+# tests and the cost of one run's rows, on SQLite and on a throwaway PostgreSQL cluster of its own.
+add_executable(tumblerig_store_bench store_bench.cpp)
+target_link_libraries(tumblerig_store_bench PRIVATE tr_quality tr_store)
+target_compile_definitions(tumblerig_store_bench PRIVATE TUMBLERIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                        TUMBLERIG_BINARY="$<TARGET_FILE:tumblerig>")
+add_dependencies(tumblerig_store_bench tumblerig)
