@@ -56,8 +56,10 @@ std::vector<DutTestRow> fetch_yield_rows(soci::session& sql, const Filters& f) {
     st.exchange(soci::into(check));
     bind(st, w.values);
     st.alloc();
-    st.prepare("SELECT m.dut_test_id, m.check_name FROM measurements m JOIN dut_tests d ON d.id = m.dut_test_id "
-               "WHERE m.passed = 0" + w.sql);
+    // A PASS has no failed check, so only the other tests' measurements are read: found through
+    // the (dut_test_id, ...) unique index instead of a scan of every measurement (24 per test).
+    st.prepare("SELECT m.dut_test_id, m.check_name FROM dut_tests d JOIN measurements m ON m.dut_test_id = d.id "
+               "WHERE d.outcome <> 'PASS' AND m.passed = 0" + w.sql);
     st.define_and_bind();
     if (st.execute(true)) {
       do {
@@ -112,10 +114,11 @@ SpcSeries fetch_spc_series(soci::session& sql, const std::string& check, const s
     bind(st, w.values);
     st.exchange(soci::use(n));
     st.alloc();
+    // From dut_tests in start order (its started_utc index), each test's one measurement found by
+    // the unique (dut_test_id, check_name, segment) key, so the newest N end the walk.
     st.prepare("SELECT d.id, d.serial, d.started_utc, m.value, m.limit_low, m.limit_high, m.comparison, m.units "
-               "FROM measurements m JOIN dut_tests d ON d.id = m.dut_test_id "
-               "WHERE m.check_name = :c AND m.segment = :s AND m.value IS NOT NULL" + w.sql +
-               " ORDER BY d.started_utc DESC, d.id DESC LIMIT :n");
+               "FROM dut_tests d JOIN measurements m ON m.dut_test_id = d.id AND m.check_name = :c AND m.segment = :s "
+               "WHERE m.value IS NOT NULL" + w.sql + " ORDER BY d.started_utc DESC, d.id DESC LIMIT :n");
     st.define_and_bind();
     std::vector<SpcLimits> lims;
     if (st.execute(true)) {

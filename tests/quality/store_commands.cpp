@@ -19,6 +19,7 @@
 
 #include "store/store.hpp"
 #include "tests/pg/pg_cluster.hpp"
+#include "tests/quality/yield_sql.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -70,6 +71,12 @@ class Backend {
     }
     store_ = tr::store::Store::open(locator_);
   }
+  ~Backend() {
+    store_.reset();
+    if (!pg_) fs::remove_all(fs::path(locator_).parent_path());  // the cluster goes with the fixture
+  }
+  Backend(const Backend&) = delete;
+  Backend& operator=(const Backend&) = delete;
   const std::string& locator() const { return locator_; }
   soci::session& sql() { return store_->session(); }
 
@@ -209,58 +216,8 @@ void fill(soci::session& sql) {
   tx.commit();
 }
 
-// The expected yield of the DUT tests matching `cond` (SQL on dut_tests d), by plain SQL.
 void expect_yield_matches_sql(const Backend& b, const json& j, const std::string& cond) {
-  const auto c = b.rows(
-      "SELECT COUNT(*), COUNT(DISTINCT serial), SUM(CASE WHEN outcome = 'PASS' THEN 1 ELSE 0 END), "
-      "SUM(CASE WHEN outcome = 'FAIL' THEN 1 ELSE 0 END), SUM(CASE WHEN outcome IN ('ERROR', 'ABORTED') THEN 1 ELSE 0 "
-      "END), SUM(CASE WHEN outcome = 'ABORTED' THEN 1 ELSE 0 END) FROM dut_tests d WHERE " + cond)[0];
-  EXPECT_EQ(j.at("tests").get<long long>(), std::stoll(c[0])) << cond;
-  EXPECT_EQ(j.at("tested").get<long long>(), std::stoll(c[1])) << cond;
-  EXPECT_EQ(j.at("passed").get<long long>(), std::stoll(c[2])) << cond;
-  EXPECT_EQ(j.at("failed").get<long long>(), std::stoll(c[3])) << cond;
-  EXPECT_EQ(j.at("error").get<long long>(), std::stoll(c[4])) << cond;
-  EXPECT_EQ(j.at("aborted").get<long long>(), std::stoll(c[5])) << cond;
-  const auto ends = [&](const char* order) {
-    return b.number("SELECT COUNT(*) FROM (SELECT outcome, ROW_NUMBER() OVER (PARTITION BY serial ORDER BY " +
-                    std::string(order) + ") AS k FROM dut_tests d WHERE " + cond +
-                    ") t WHERE k = 1 AND outcome = 'PASS'");
-  };
-  const long long first = ends("started_utc, id"), last = ends("started_utc DESC, id DESC");
-  const double tested = std::stod(c[1]);
-  EXPECT_EQ(j.at("first_pass").get<long long>(), first) << cond;
-  EXPECT_EQ(j.at("last_pass").get<long long>(), last) << cond;
-  EXPECT_DOUBLE_EQ(j.at("fpy").get<double>(), first / tested) << cond;
-  EXPECT_DOUBLE_EQ(j.at("lpy").get<double>(), last / tested) << cond;
-
-  const auto pareto = b.rows(
-      "SELECT m.check_name, COUNT(DISTINCT m.dut_test_id) FROM measurements m JOIN dut_tests d ON d.id = "
-      "m.dut_test_id WHERE m.passed = 0 AND " + cond + " GROUP BY m.check_name ORDER BY 2 DESC, 1");
-  ASSERT_EQ(j.at("pareto").size(), pareto.size()) << cond;
-  for (size_t i = 0; i < pareto.size(); ++i) {
-    EXPECT_EQ(j["pareto"][i].at("check"), pareto[i][0]) << cond;
-    EXPECT_EQ(j["pareto"][i].at("count").get<long long>(), std::stoll(pareto[i][1])) << cond;
-  }
-
-  const auto group = [&](const std::string& cols, const json& entries, const std::vector<std::string>& keys) {
-    const auto g = b.rows("SELECT " + cols + ", COUNT(*), COUNT(DISTINCT serial), SUM(CASE WHEN outcome = 'PASS' "
-                          "THEN 1 ELSE 0 END), SUM(CASE WHEN outcome = 'FAIL' THEN 1 ELSE 0 END) FROM dut_tests d "
-                          "WHERE " + cond + " GROUP BY " + cols + " ORDER BY " + cols);
-    ASSERT_EQ(entries.size(), g.size()) << cols << " " << cond;
-    for (size_t i = 0; i < g.size(); ++i) {
-      for (size_t k = 0; k < keys.size(); ++k) {
-        const json& v = entries[i].at(keys[k]);
-        EXPECT_EQ(v.is_string() ? v.get<std::string>() : std::to_string(v.get<long long>()), g[i][k]) << cols;
-      }
-      const size_t n = keys.size();
-      EXPECT_EQ(entries[i].at("tests").get<long long>(), std::stoll(g[i][n])) << cols;
-      EXPECT_EQ(entries[i].at("tested").get<long long>(), std::stoll(g[i][n + 1])) << cols;
-      EXPECT_EQ(entries[i].at("passed").get<long long>(), std::stoll(g[i][n + 2])) << cols;
-      EXPECT_EQ(entries[i].at("failed").get<long long>(), std::stoll(g[i][n + 3])) << cols;
-    }
-  };
-  group("station", j.at("per_station"), {"station"});
-  group("socket_number, socket_label", j.at("per_socket"), {"socket_number", "socket"});
+  tr_test::expect_yield_matches_sql([&b](const std::string& q) { return b.rows(q); }, j, cond);
 }
 
 json yield_json(const Backend& b, const std::string& filters) {
