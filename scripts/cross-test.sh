@@ -25,7 +25,7 @@ shift
 
 # Eigen, nlohmann-json and CLI11 are headers in /usr/share (architecture all): the host's serve.
 # Boost's headers (for SOCI's) are the same on every architecture: the host's serve too.
-host_pkgs=(g++-$triplet qemu-user-static cmake make pkg-config libeigen3-dev nlohmann-json3-dev libcli11-dev libboost-dev)
+host_pkgs=(g++-$triplet qemu-user-static cmake make pkg-config libeigen3-dev nlohmann-json3-dev libcli11-dev libboost-dev sqlite3)
 target_pkgs=(libspdlog-dev:$arch libfmt-dev:$arch libgpiod-dev:$arch libgtest-dev:$arch libgmock-dev:$arch
              libsoci-dev:$arch libsqlite3-dev:$arch)
 tr_need dpkg apt-get "this needs Debian's dpkg and apt (Debian 12)"

@@ -11,7 +11,7 @@ TR_SCRIPT=sanitize-test
 source scripts/lib/common.sh
 
 tr_ensure_pkgs g++ cmake make pkg-config libeigen3-dev nlohmann-json3-dev libspdlog-dev libcli11-dev libgpiod-dev \
-  libsoci-dev libboost-dev libsqlite3-dev git libgtest-dev libgmock-dev python3-jsonschema
+  libsoci-dev libboost-dev libsqlite3-dev sqlite3 git libgtest-dev libgmock-dev python3-jsonschema
 build=build-asan
 tr_hint "CMake could not configure the sanitizer build: see its message above"
 # -O1: a third less build time than -O2 on 2 cores, and ASan's reports as precise.

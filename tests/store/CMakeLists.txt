@@ -1,3 +1,5 @@
-# The results store on SQLite (a temporary file) and, when TUMBLERIG_TEST_PG is set to a libpq
-# locator, on PostgreSQL: the same test bodies for both backends.
-tr_test(test_store tr_store)
+# The results store on SQLite (a temporary file) and on PostgreSQL (a database of the throwaway
+# cluster, tests/pg; or the libpq locator in TUMBLERIG_TEST_PG): the same test bodies for both.
+add_executable(test_store test_store.cpp)
+target_link_libraries(test_store PRIVATE tr_store GTest::gtest GTest::gtest_main)
+tr_pg_test(test_store)

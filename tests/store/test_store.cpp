@@ -90,7 +90,10 @@ TEST(StoreOpen, AMissingFolderIsAnErrorThatNamesThePath) {
 
 #include <nlohmann/json.hpp>
 
+#include <cctype>
+
 #include "store/upload.hpp"
+#include "tests/pg/pg_cluster.hpp"
 
 namespace {
 
@@ -132,11 +135,16 @@ class StoreUpload : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
     if (GetParam() == "postgresql") {
-      const char* pg = std::getenv("TUMBLERIG_TEST_PG");
-      if (!pg || !*pg) GTEST_SKIP() << "TUMBLERIG_TEST_PG is unset: no PostgreSQL to test against";
-      locator_ = pg;
-      auto s = Store::open(locator_);  // a clean schema for this test
-      s->session() << "DROP TABLE IF EXISTS stops, measurements, dut_tests, runs, schema_migrations";
+      if (const char* pg = std::getenv("TUMBLERIG_TEST_PG"); pg && *pg) {
+        locator_ = pg;
+        auto s = Store::open(locator_);  // a clean schema for this test
+        s->session() << "DROP TABLE IF EXISTS stops, measurements, dut_tests, runs, schema_migrations";
+      } else {
+        // A fresh database of the throwaway cluster, named after the test.
+        std::string name = std::string("store_") + ::testing::UnitTest::GetInstance()->current_test_info()->name();
+        for (char& c : name) c = std::isalnum(static_cast<unsigned char>(c)) ? std::tolower(c) : '_';
+        locator_ = tr_test::PgCluster::shared().createdb(name.substr(0, 60));
+      }
     } else {
       std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
       for (char& c : name)
