@@ -135,8 +135,7 @@ void print_outcome(const sequencer::RunRecord& r, const std::string& timing) {
     fmt::print("store: written to {} ({} DUT tests)\n", r.store->db, r.store->dut_tests);
   else if (r.store && r.store->status == "queued")
     fmt::print("store: QUEUED, not in {} ({}); `tumblerig db sync` uploads it\n", r.store->db, r.store->error);
-  else if (r.store)
-    fmt::print("store: nothing stored ({})\n", r.store->error);
+  // "not stored" (a lab run) is said in report.json only: a lab bench needs no line about it.
   std::fflush(stdout);
 }
 
