@@ -60,6 +60,7 @@ add_subdirectory(version)
 # Every folder is listed: a missing one is a configure error, not a silently smaller build.
 add_subdirectory(hal)
 add_subdirectory(config)
+add_subdirectory(html)
 add_subdirectory(sensors)
 add_subdirectory(rig)
 add_subdirectory(sim)

@@ -22,6 +22,7 @@
 #include "sequencer/junit.hpp"
 #include "sequencer/recorded_analysis.hpp"
 #include "sequencer/report.hpp"
+#include "sequencer/report_html.hpp"
 #include "sequencer/run_folder.hpp"
 #include "sequencer/screening.hpp"
 #include "station/build_station.hpp"
@@ -120,6 +121,7 @@ std::vector<std::unique_ptr<sequencer::RecordSink>> extra_sinks(const Options& o
 void deliver(sequencer::RunRecord& r, const std::string& dir, const Options& o) {
   sequencer::Sinks sinks;
   sinks.own(sequencer::report_json_sink(dir + "/report.json"));
+  sinks.own(sequencer::report_html_sink(dir + "/report.html"));
   for (auto& s : extra_sinks(o)) sinks.own(std::move(s));
   sinks.run_finished(r);
 }

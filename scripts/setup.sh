@@ -16,7 +16,7 @@ esac
 
 build_packages=(g++ cmake make pkg-config libeigen3-dev nlohmann-json3-dev libspdlog-dev libcli11-dev
                 libgpiod-dev git)
-test_packages=(libgtest-dev libgmock-dev python3-jsonschema)
+test_packages=(libgtest-dev libgmock-dev python3-jsonschema chromium chromium-driver python3-selenium)
 
 packages=("${build_packages[@]}")
 ((with_tests)) && packages+=("${test_packages[@]}")

@@ -65,16 +65,28 @@ bool admissible(const Eigen::VectorXd& p) {
 
 }  // namespace
 
-Eigen::Vector3d calibrated_force(const Calibration& c, const Eigen::Vector3d& mean_mps2) {
-  const Eigen::Vector3d d = mean_mps2 - c.bias_mps2;
-  if (!config::has_cross_terms(c.model)) return d.cwiseQuotient(c.scale_factor);
+namespace {
+// L of G = D·K·D = L·Lᵀ, lower triangular (bias+scale: diag(s)).
+Eigen::Matrix3d sensing_factor(const Calibration& c) {
+  if (!config::has_cross_terms(c.model)) return c.scale_factor.asDiagonal();
   Eigen::Matrix3d k = Eigen::Matrix3d::Identity();
   k(0, 1) = k(1, 0) = c.cross_axis[0];
   k(0, 2) = k(2, 0) = c.cross_axis[1];
   k(1, 2) = k(2, 1) = c.cross_axis[2];  // 0 unless fitted
   const Eigen::Matrix3d gram = c.scale_factor.asDiagonal() * k * c.scale_factor.asDiagonal();
-  const Eigen::Matrix3d l = gram.llt().matrixL();
+  return gram.llt().matrixL();
+}
+}  // namespace
+
+Eigen::Vector3d calibrated_force(const Calibration& c, const Eigen::Vector3d& mean_mps2) {
+  const Eigen::Vector3d d = mean_mps2 - c.bias_mps2;
+  if (!config::has_cross_terms(c.model)) return d.cwiseQuotient(c.scale_factor);
+  const Eigen::Matrix3d l = sensing_factor(c);
   return l.triangularView<Eigen::Lower>().solve(d);
+}
+
+Eigen::Vector3d modelled_mean(const Calibration& c, const Eigen::Vector3d& force_mps2) {
+  return sensing_factor(c) * force_mps2 + c.bias_mps2;
 }
 
 double calibrated_g_norm(const Calibration& c, const Eigen::Vector3d& mean_mps2) {

@@ -141,5 +141,8 @@ NoiseEstimate noise_density(const std::vector<SegmentResult>& segments, double b
 Eigen::Vector3d calibrated_force(const Calibration& c, const Eigen::Vector3d& mean_mps2);
 // |g| of a stop mean corrected by a fitted calibration: |calibrated_force|.
 double calibrated_g_norm(const Calibration& c, const Eigen::Vector3d& mean_mps2);
+// The inverse map: the mean the fitted model predicts for a specific force in the calibrated frame,
+// m = L·f + b (the model's curve under the measured stop means in report.html).
+Eigen::Vector3d modelled_mean(const Calibration& c, const Eigen::Vector3d& force_mps2);
 
 }  // namespace tr::sequencer

@@ -21,7 +21,7 @@ CalibrationRecord calibrate(const DeviceAnalysis& a, double g_local_mps2, double
   for (const auto& seg : a.segments) {
     std::vector<double> norms;
     for (const auto& st : seg.stops) norms.push_back(calibrated_g_norm(cr.fit, st.mean_mps2));
-    cr.segments.push_back({seg.axis, mean_std(norms)});
+    cr.segments.push_back({seg.axis, mean_std(norms), norms});
   }
   return cr;
 }

@@ -29,6 +29,9 @@ std::string to_string(Outcome o);  // "PASS" | "FAIL" | "ERROR" | "ABORTED"
 struct CalibratedSegment {
   config::SweepAxis axis = config::SweepAxis::Z;
   MeanStd g_norm_calibrated;
+  // |g| of each stop mean after the full correction, in the order of the segment's stops
+  // (DeviceAnalysis::segments): the third series of report.html's |g| plot.
+  std::vector<double> g_norm_calibrated_mps2;
 };
 struct CalibrationRecord {
   Calibration fit;

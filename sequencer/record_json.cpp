@@ -125,7 +125,9 @@ json calibration_json(const CalibrationRecord& cr) {
   pairs_and_noise(j, cr);
   j["segments"] = json::array();
   for (const auto& s : cr.segments)
-    j["segments"].push_back({{"axis", axis_name(s.axis)}, {"g_norm_calibrated", mean_std_json(s.g_norm_calibrated)}});
+    j["segments"].push_back({{"axis", axis_name(s.axis)},
+                             {"g_norm_calibrated", mean_std_json(s.g_norm_calibrated)},
+                             {"g_norm_calibrated_mps2", s.g_norm_calibrated_mps2}});
   return j;
 }
 

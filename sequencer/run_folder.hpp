@@ -11,8 +11,8 @@
 namespace tr::sequencer {
 
 // What a screening run writes into its folder; analyze writes only the report.
-inline const std::vector<std::string> kRunOutputs = {"report.json", "capture.csv", "duts"};
-inline const std::vector<std::string> kAnalysisOutputs = {"report.json"};
+inline const std::vector<std::string> kRunOutputs = {"report.json", "report.html", "capture.csv", "duts"};
+inline const std::vector<std::string> kAnalysisOutputs = {"report.json", "report.html"};
 
 // Creates `base`, else base-2, base-3, …: the first that did not exist (parents as needed).
 // Returns the folder created; throws std::runtime_error when none can be.

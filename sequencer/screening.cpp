@@ -14,6 +14,7 @@
 #include "sequencer/offset_registers.hpp"
 #include "sequencer/progress.hpp"
 #include "sequencer/report.hpp"
+#include "sequencer/report_html.hpp"
 #include "sequencer/run_folder.hpp"
 #include "sequencer/stillness.hpp"
 #include "sequencer/utc_time.hpp"
@@ -67,6 +68,7 @@ class Screening {
     // The per-DUT records before report.json, so the report lists them (or says why not).
     sinks_.own(dut_record_sink(opt.out_dir + "/duts"));
     sinks_.own(report_json_sink(opt.out_dir + "/report.json"));
+    sinks_.own(report_html_sink(opt.out_dir + "/report.html"));
     for (auto* s : opt.sinks) sinks_.add(*s);
   }
 

@@ -1,0 +1,1 @@
+tr_test(test_html tr_html)
