@@ -78,100 +78,117 @@ def same(a, b):
     return len(a) == len(b) and all(x == y or (math.isnan(x) and math.isnan(y)) for x, y in zip(a, b))
 
 
+def check_page(d, out, injected):
+    """The run folder `out`'s report.html against its report.json, in the browser `d`."""
+    page = os.path.join(out, "report.html")
+    check(os.path.isfile(page), f"{page} written beside report.json")
+    report = json.load(open(os.path.join(out, "report.json")))
+    html_text = open(page, encoding="utf-8").read()
+    check("<script" not in html_text, "no <script> in the page (the injected one escaped)")
+    check("<img" not in html_text, "no <img> in the page (the injected one escaped)")
+    for bad in ("http://", "https://", "src=\"//"):
+        check(bad not in html_text.replace('xmlns="http://www.w3.org/2000/svg"', ""), f"no network reference {bad}")
+    d.get("file://" + page)
+    plots = d.find_elements(By.CSS_SELECTOR, "svg.plot")
+    check(len(plots) > 0, "the page has plots")
+    for p in plots:
+        n = len(p.find_elements(By.CSS_SELECTOR, "circle.pt"))
+        check(n > 0, f"plot {p.get_attribute('data-plot')} {p.get_attribute('data-dut')} "
+                     f"{p.get_attribute('data-segment')} has data points")
+
+    devices = report["devices"]
+    check(len(d.find_elements(By.CSS_SELECTOR, ".fixture-grid .socket")) == len(devices), "one socket per DUT")
+    for dev in devices:
+        sec = d.find_element(By.CSS_SELECTOR, f"section.dut[data-dut='{dev['id']}']")
+        check(sec.get_attribute("data-verdict") == dev["outcome"], f"{dev['id']} verdict {dev['outcome']}")
+        sock = d.find_element(By.CSS_SELECTOR, f".fixture-grid .socket[data-dut='{dev['id']}']")
+        check(sock.get_attribute("data-verdict") == dev["outcome"], f"{dev['id']} socket verdict")
+        check((dev.get("serial") or "no serial") in sock.text, f"{dev['id']} socket shows its serial")
+        # Failed checks first, as report.json lists them.
+        failed = [c["name"] + "|" + (c["segment"] or "") for c in dev["checks"] if not c["passed"]]
+        shown = [r.get_attribute("data-check") + "|" + r.get_attribute("data-segment")
+                 for r in sec.find_elements(By.CSS_SELECTOR, "table.failed-checks tr.check")]
+        check(shown == failed, f"{dev['id']} failed checks {shown} == {failed}")
+        rows = sec.find_elements(By.CSS_SELECTOR, "table.all-checks tr.check")
+        check(len(rows) == len(dev["checks"]), f"{dev['id']} all {len(dev['checks'])} checks listed")
+        check(same(floats(rows, "value"), [float("nan") if c["value"] is None else c["value"] for c in dev["checks"]]), f"{dev['id']} check values")
+        cal = dev.get("calibration", {})
+        check(cal.get("fitted") is True, f"{dev['id']} calibrated")
+        for s, seg in enumerate(dev["segments"]):
+            axis = seg["axis"]
+            plot = sec.find_element(By.CSS_SELECTOR, f"svg.plot[data-plot='g-norm'][data-segment='{axis}']")
+            angles = [st["angle_deg"] for st in seg["stops"]]
+            expected = {
+                "raw (eq. 1)": [st["g_norm_mps2"] for st in seg["stops"]],
+                "eq. 3 offsets": [st["g_norm_corrected_mps2"] for st in seg["stops"]],
+                f"calibrated ({cal['model']})": cal["segments"][s]["g_norm_calibrated_mps2"],
+            }
+            zoomed = sec.find_element(By.CSS_SELECTOR,
+                                      f"svg.plot[data-plot='g-norm-corrected'][data-segment='{axis}']")
+            for series, values in expected.items():
+                for where in (plot, zoomed) if series != "raw (eq. 1)" else (plot,):
+                    pts = where.find_elements(By.CSS_SELECTOR, f"circle.pt[data-series='{series}']")
+                    check(floats(pts, "angle") == angles, f"{dev['id']} {axis} {series}: angles")
+                    check(floats(pts, "g") == values, f"{dev['id']} {axis} {series}: |g| equals report.json's")
+            check(zoomed.find_elements(By.CSS_SELECTOR, "circle.pt[data-series='raw (eq. 1)']") == [],
+                  f"{dev['id']} {axis}: the zoomed plot leaves eq. 1 out")
+            g_local = report["gravity"]["value_mps2"] if "gravity" in report else None
+            level = plot.find_elements(By.CSS_SELECTOR, "line.level")
+            check(len(level) == 1 and (g_local is None or float(level[0].get_attribute("data-y")) == g_local),
+                  f"{dev['id']} {axis}: g_local reference line")
+            check(len(plot.find_elements(By.CSS_SELECTOR, "rect.band")) == 1, f"{dev['id']} {axis}: tolerance band")
+            means = sec.find_element(By.CSS_SELECTOR, f"svg.plot[data-plot='axis-means'][data-segment='{axis}']")
+            for k, name in enumerate("xyz"):
+                pts = means.find_elements(By.CSS_SELECTOR, f"circle.pt[data-series='{name}']")
+                check(floats(pts, "a") == [st["mean_mps2"][k] for st in seg["stops"]],
+                      f"{dev['id']} {axis} stop means {name}")
+            check(len(means.find_elements(By.CSS_SELECTOR, "polyline[data-series^='model ']")) == 3,
+                  f"{dev['id']} {axis}: the model's curve per axis")
+
+    rc = report["rig_check"]
+    plot = d.find_element(By.CSS_SELECTOR, "svg.plot[data-plot='rig-check']")
+    for axis in ("Z", "Y"):
+        pts = plot.find_elements(By.CSS_SELECTOR, f"circle.pt[data-series='sweep {axis}']")
+        check(floats(pts, "error") == [s["error_deg"] for s in rc["stops"] if s["segment"] == axis],
+              f"rig check errors of sweep {axis}")
+
+    # The injected markup is text on the page, and nothing of it ran.
+    body = d.find_element(By.TAG_NAME, "body").text
+    if injected:
+        check(INJECT_OPERATOR in body, "the operator shows as text")
+        check(INJECT_LOT in body, "the lot shows as text")
+        check(INJECT_RECIPE_FILE in body, "the recipe file shows as text")
+    check(d.execute_script("return typeof window.__pwned") == "undefined", "no injected script ran")
+    check(d.execute_script("return document.querySelectorAll('script, img, iframe').length") == 0,
+          "no script, img or iframe elements")
+
+    errors = [e for e in d.get_log("browser") if e.get("level") in ("SEVERE", "ERROR")]
+    check(errors == [], f"no console errors: {errors}")
+    requests = [json.loads(e["message"])["message"] for e in d.get_log("performance")]
+    urls = [m["params"]["request"]["url"] for m in requests if m.get("method") == "Network.requestWillBeSent"]
+    check(all(u.startswith("file://") for u in urls), f"only the file itself is loaded: {urls}")
+
+
+
+def analyze(tumblerig, src, tmp, run):
+    """`tumblerig analyze` of the run's capture: its own report.html beside its report.json."""
+    out = os.path.join(tmp, "analyze")
+    r = subprocess.run([tumblerig, "analyze", os.path.join(run, "capture.csv"), "--recipe",
+                        os.path.join(tmp, INJECT_RECIPE_FILE), "--out", out, "-q"],
+                       capture_output=True, text=True, stdin=subprocess.DEVNULL, timeout=600)
+    check(r.returncode == 1, f"analyze exits 1 (a DUT failed): {r.returncode} {r.stdout} {r.stderr}")
+    return out
+
+
 def main():
     tumblerig, src, shots = sys.argv[1:4]
     with tempfile.TemporaryDirectory() as tmp:
         out = run_screening(tumblerig, src, tmp)
-        page = os.path.join(out, "report.html")
-        check(os.path.isfile(page), "report.html written beside report.json")
-        report = json.load(open(os.path.join(out, "report.json")))
-        html_text = open(page, encoding="utf-8").read()
-        check("<script" not in html_text, "no <script> in the page (the injected one escaped)")
-        check("<img" not in html_text, "no <img> in the page (the injected one escaped)")
-        for bad in ("http://", "https://", "src=\"//"):
-            check(bad not in html_text.replace('xmlns="http://www.w3.org/2000/svg"', ""), f"no network reference {bad}")
-
+        analysed = analyze(tumblerig, src, tmp, out)
         d = browser()
         try:
-            d.get("file://" + page)
-            plots = d.find_elements(By.CSS_SELECTOR, "svg.plot")
-            check(len(plots) > 0, "the page has plots")
-            for p in plots:
-                n = len(p.find_elements(By.CSS_SELECTOR, "circle.pt"))
-                check(n > 0, f"plot {p.get_attribute('data-plot')} {p.get_attribute('data-dut')} "
-                             f"{p.get_attribute('data-segment')} has data points")
-
-            devices = report["devices"]
-            check(len(d.find_elements(By.CSS_SELECTOR, ".fixture-grid .socket")) == len(devices), "one socket per DUT")
-            for dev in devices:
-                sec = d.find_element(By.CSS_SELECTOR, f"section.dut[data-dut='{dev['id']}']")
-                check(sec.get_attribute("data-verdict") == dev["outcome"], f"{dev['id']} verdict {dev['outcome']}")
-                sock = d.find_element(By.CSS_SELECTOR, f".fixture-grid .socket[data-dut='{dev['id']}']")
-                check(sock.get_attribute("data-verdict") == dev["outcome"], f"{dev['id']} socket verdict")
-                check(dev["serial"] in sock.text, f"{dev['id']} socket shows its serial")
-                # Failed checks first, as report.json lists them.
-                failed = [c["name"] + "|" + (c["segment"] or "") for c in dev["checks"] if not c["passed"]]
-                shown = [r.get_attribute("data-check") + "|" + r.get_attribute("data-segment")
-                         for r in sec.find_elements(By.CSS_SELECTOR, "table.failed-checks tr.check")]
-                check(shown == failed, f"{dev['id']} failed checks {shown} == {failed}")
-                rows = sec.find_elements(By.CSS_SELECTOR, "table.all-checks tr.check")
-                check(len(rows) == len(dev["checks"]), f"{dev['id']} all {len(dev['checks'])} checks listed")
-                check(same(floats(rows, "value"), [float("nan") if c["value"] is None else c["value"] for c in dev["checks"]]), f"{dev['id']} check values")
-                cal = dev.get("calibration", {})
-                check(cal.get("fitted") is True, f"{dev['id']} calibrated")
-                for s, seg in enumerate(dev["segments"]):
-                    axis = seg["axis"]
-                    plot = sec.find_element(By.CSS_SELECTOR, f"svg.plot[data-plot='g-norm'][data-segment='{axis}']")
-                    angles = [st["angle_deg"] for st in seg["stops"]]
-                    expected = {
-                        "raw (eq. 1)": [st["g_norm_mps2"] for st in seg["stops"]],
-                        "eq. 3 offsets": [st["g_norm_corrected_mps2"] for st in seg["stops"]],
-                        f"calibrated ({cal['model']})": cal["segments"][s]["g_norm_calibrated_mps2"],
-                    }
-                    zoomed = sec.find_element(By.CSS_SELECTOR,
-                                              f"svg.plot[data-plot='g-norm-corrected'][data-segment='{axis}']")
-                    for series, values in expected.items():
-                        for where in (plot, zoomed) if series != "raw (eq. 1)" else (plot,):
-                            pts = where.find_elements(By.CSS_SELECTOR, f"circle.pt[data-series='{series}']")
-                            check(floats(pts, "angle") == angles, f"{dev['id']} {axis} {series}: angles")
-                            check(floats(pts, "g") == values, f"{dev['id']} {axis} {series}: |g| equals report.json's")
-                    check(zoomed.find_elements(By.CSS_SELECTOR, "circle.pt[data-series='raw (eq. 1)']") == [],
-                          f"{dev['id']} {axis}: the zoomed plot leaves eq. 1 out")
-                    g_local = report["gravity"]["value_mps2"] if "gravity" in report else None
-                    level = plot.find_elements(By.CSS_SELECTOR, "line.level")
-                    check(len(level) == 1 and (g_local is None or float(level[0].get_attribute("data-y")) == g_local),
-                          f"{dev['id']} {axis}: g_local reference line")
-                    check(len(plot.find_elements(By.CSS_SELECTOR, "rect.band")) == 1, f"{dev['id']} {axis}: tolerance band")
-                    means = sec.find_element(By.CSS_SELECTOR, f"svg.plot[data-plot='axis-means'][data-segment='{axis}']")
-                    for k, name in enumerate("xyz"):
-                        pts = means.find_elements(By.CSS_SELECTOR, f"circle.pt[data-series='{name}']")
-                        check(floats(pts, "a") == [st["mean_mps2"][k] for st in seg["stops"]],
-                              f"{dev['id']} {axis} stop means {name}")
-                    check(len(means.find_elements(By.CSS_SELECTOR, "polyline[data-series^='model ']")) == 3,
-                          f"{dev['id']} {axis}: the model's curve per axis")
-
-            rc = report["rig_check"]
-            plot = d.find_element(By.CSS_SELECTOR, "svg.plot[data-plot='rig-check']")
-            for axis in ("Z", "Y"):
-                pts = plot.find_elements(By.CSS_SELECTOR, f"circle.pt[data-series='sweep {axis}']")
-                check(floats(pts, "error") == [s["error_deg"] for s in rc["stops"] if s["segment"] == axis],
-                      f"rig check errors of sweep {axis}")
-
-            # The injected markup is text on the page, and nothing of it ran.
-            body = d.find_element(By.TAG_NAME, "body").text
-            check(INJECT_OPERATOR in body, "the operator shows as text")
-            check(INJECT_LOT in body, "the lot shows as text")
-            check(INJECT_RECIPE_FILE in body, "the recipe file shows as text")
-            check(d.execute_script("return typeof window.__pwned") == "undefined", "no injected script ran")
-            check(d.execute_script("return document.querySelectorAll('script, img, iframe').length") == 0,
-                  "no script, img or iframe elements")
-
-            errors = [e for e in d.get_log("browser") if e.get("level") in ("SEVERE", "ERROR")]
-            check(errors == [], f"no console errors: {errors}")
-            requests = [json.loads(e["message"])["message"] for e in d.get_log("performance")]
-            urls = [m["params"]["request"]["url"] for m in requests if m.get("method") == "Network.requestWillBeSent"]
-            check(all(u.startswith("file://") for u in urls), f"only the file itself is loaded: {urls}")
-
+            check_page(d, analysed, False)
+            check_page(d, out, True)  # last: the screenshot is of the run's page
             os.makedirs(shots, exist_ok=True)
             if os.environ.get("TUMBLERIG_UPDATE_SCREENSHOTS") == "1":
                 shots = os.path.join(src, "docs")
