@@ -309,13 +309,18 @@ std::string device_section(const DeviceRecord& d, size_t index, const RunRecord&
   if (!failed.empty()) o += "<h3>Failed checks</h3>" + check_table(failed, "failed-checks");
 
   if (d.analysed && !d.analysis.segments.empty()) {
-    o += "<h3>Sweeps</h3><div class=\"figures\">";
     for (size_t s = 0; s < d.analysis.segments.size(); ++s) {
+      const auto& seg = d.analysis.segments[s];
+      o += "<h3>Sweep " + segment_name(seg.axis) + " (" + std::to_string(seg.stops.size()) + " stops): |g| std " +
+           num(seg.g_norm.std, 3) + " → " + num(seg.g_norm_corrected.std, 3) + " m/s² (eq. 3)";
+      if (d.calibration && d.calibration->fit.fitted && s < d.calibration->segments.size())
+        o += " → " + num(d.calibration->segments[s].g_norm_calibrated.std, 3) + " m/s² (calibrated)";
+      o += "</h3><div class=\"figures\">";
       o += "<figure>" + g_norm_plot(d, s, r, false) + "</figure>";
       o += "<figure>" + g_norm_plot(d, s, r, true) + "</figure>";
       o += "<figure>" + axis_means_plot(d, s, r) + "</figure>";
+      o += "</div>";
     }
-    o += "</div>";
   }
   if (!all.empty()) o += "<details class=\"all-checks\" open><summary>All checks (" + std::to_string(all.size()) +
                          ")</summary>" + check_table(all, "all-checks") + "</details>";
@@ -328,7 +333,7 @@ constexpr const char* kStyle = R"CSS(
 :root { --pass: #2e9e43; --fail: #c0392b; --error: #8a6d00; --aborted: #6b6b6b; }
 * { box-sizing: border-box; }
 body { font: 14px/1.4 system-ui, -apple-system, "Segoe UI", sans-serif; color: #1b1b1b; margin: 0 auto;
-       max-width: 1400px; padding: 16px 24px; }
+       max-width: 1900px; padding: 16px 24px; }
 h1 { font-size: 22px; margin: 0 0 8px; } h2 { font-size: 18px; margin: 24px 0 6px; } h3 { font-size: 15px; margin: 14px 0 6px; }
 .verdict { display: inline-block; padding: 1px 10px; border-radius: 4px; color: #fff; font-weight: 700; font-size: 0.9em; }
 .verdict.pass { background: var(--pass); } .verdict.fail { background: var(--fail); }
@@ -347,7 +352,9 @@ dl.facts dt { color: #555; } dl.facts dd { margin: 0; }
 section.dut { border-top: 3px solid #ccc; margin-top: 20px; }
 section.dut.pass { border-top-color: var(--pass); } section.dut.fail { border-top-color: var(--fail); }
 section.dut.error { border-top-color: var(--error); }
-.figures { display: grid; grid-template-columns: repeat(auto-fill, minmax(520px, 1fr)); gap: 8px 16px; }
+.figures { display: grid; grid-template-columns: 1fr 1fr; gap: 8px 16px; }
+@media (min-width: 1600px) { .figures { grid-template-columns: 1fr 1fr 1fr; } }
+@media (max-width: 900px) { .figures { grid-template-columns: 1fr; } }
 figure { margin: 0; }
 svg.plot { width: 100%; height: auto; display: block; max-width: 760px; }
 svg.plot text { font: 11px system-ui, sans-serif; fill: #222; }
@@ -368,6 +375,7 @@ summary { cursor: pointer; font-weight: 600; margin: 12px 0 6px; }
   section.dut { break-before: page; }
   figure, tr, .socket { break-inside: avoid; }
   .figures { grid-template-columns: 1fr 1fr; }
+  section#rig { break-before: page; }
   svg.plot { max-width: none; }
   a { color: inherit; }
 }
@@ -382,6 +390,8 @@ std::string report_html(const RunRecord& r) {
                                      to_string(r.outcome)) +
                   "</title><style>" + kStyle + "</style></head><body data-outcome=\"" + to_string(r.outcome) + "\">\n";
   o += header(r) + "\n" + fixture_section(r) + "\n";
+  // The DUTs first (what the page is read for), then the station's own health.
+  for (size_t i = 0; i < r.devices.size(); ++i) o += device_section(r.devices[i], i, r) + "\n";
   o += "<section id=\"rig\"><h2>Rig check</h2>";
   if (r.rig_check) {
     const auto& rc = *r.rig_check;
@@ -391,7 +401,6 @@ std::string report_html(const RunRecord& r) {
     o += "<p class=\"note\">No rig check: no DUT was analysed.</p>";
   }
   o += "</section>\n" + motion_section(r) + "\n";
-  for (size_t i = 0; i < r.devices.size(); ++i) o += device_section(r.devices[i], i, r) + "\n";
   o += "<footer class=\"note\"><p>Written by tumblerig with report.json beside it; the values under each plot's "
        "points are the report's.</p></footer></body></html>\n";
   return o;
