@@ -20,7 +20,8 @@ build_packages=(g++ cmake make pkg-config libeigen3-dev nlohmann-json3-dev libsp
                 libgpiod-dev git libsoci-dev libboost-dev libsqlite3-dev)
 # postgresql: the throwaway cluster of the store tests and benchmark (tests/pg/pg_cluster.sh); sqlite3 and
 # psql (postgresql-client, with postgresql): independent SQL clients the store tests check against.
-test_packages=(libgtest-dev libgmock-dev python3-jsonschema postgresql sqlite3)
+test_packages=(libgtest-dev libgmock-dev python3-jsonschema postgresql sqlite3
+                chromium chromium-driver python3-selenium)
 
 packages=("${build_packages[@]}")
 ((with_tests)) && packages+=("${test_packages[@]}")
