@@ -188,7 +188,8 @@ int cmd_validate(const Options& o) {
   }
 }
 
-int cmd_run(const Options& o) {
+ScreeningResult screen_fixture(const Options& o, const Prompt& prompt, const ScreeningHooks& hooks) {
+  ScreeningResult res;
   Inputs in;
   std::map<std::string, sequencer::DutIdentity> duts;
   sequencer::RunIdentity identity;
@@ -197,31 +198,29 @@ int cmd_run(const Options& o) {
     for (const auto& [option, v] : {std::pair{"--operator", &o.operator_name}, std::pair{"--lot", &o.lot}})
       if (const std::string why = label_problem(option, *v); !why.empty()) throw SerialError(why);
     identity = run_identity(o, in);
-    // Every socket gets its serial before anything is created or moved; the terminal is asked only
-    // when stdin is one (a scanner is a keyboard), never a pipe or /dev/null.
-    Prompt prompt;
-    if (::isatty(STDIN_FILENO)) prompt = {&std::cin, &std::cerr};
+    // Every socket gets its serial before anything is created or moved.
     duts = assign_serials(in.recipe, in.rig, {o.serials, o.serials_file, o.no_serials}, prompt);
   } catch (const config::ConfigError& e) {
-    std::cerr << e.what() << "\nnothing was moved.\n";
-    return kExitInvalidInput;
+    res.refused = e.what();
+    return res;
   } catch (const SerialError& e) {
-    std::cerr << e.what() << "\nnothing was moved.\n";
-    return kExitInvalidInput;
+    res.refused = e.what();
+    return res;
   }
-  std::string dir;
-  if (const std::string why = make_output_dir(o, in.recipe.name, sequencer::kRunOutputs, dir); !why.empty()) {
-    std::cerr << why << "\nnothing was moved.\n";
-    return kExitInvalidInput;
+  if (const std::string why = make_output_dir(o, in.recipe.name, sequencer::kRunOutputs, res.dir); !why.empty()) {
+    res.refused = why;
+    return res;
   }
+  if (hooks.folder_ready) hooks.folder_ready(res.dir);
   const auto extra = extra_sinks(o);
   sequencer::RunOptions opt;
-  opt.out_dir = dir;
+  opt.out_dir = res.dir;
   for (const auto& s : extra) opt.sinks.push_back(s.get());
   if (!o.capture_mode.empty())
     opt.capture_mode = o.capture_mode == "fifo" ? sequencer::CaptureMode::fifo : sequencer::CaptureMode::poll;
   opt.abort = &sequencer::install_abort_signals();
   opt.progress = !o.quiet;
+  opt.progress_hook = hooks.progress;
   opt.write_offset_registers = o.write_offsets;
   opt.identity = identity;
   opt.duts = duts;
@@ -235,13 +234,27 @@ int cmd_run(const Options& o) {
     r.identity = identity;  // no devices were tested: no per-DUT records
     r.outcome = sequencer::Outcome::error;
     r.error = std::string("station: ") + e.what() + "; nothing was moved";
-    deliver(r, dir, o);
-    to_stdout([&] { print_run_verdicts(r); });
-    return sequencer::exit_code(r);
+    deliver(r, res.dir, o);
+    res.record = std::move(r);
+    res.exit_code = sequencer::exit_code(*res.record);
+    return res;
   }
-  const auto r = sequencer::run_screening(in.recipe, *station, opt);
-  to_stdout([&] { print_run_verdicts(r); });
-  return sequencer::exit_code(r);
+  res.record = sequencer::run_screening(in.recipe, *station, opt);
+  res.exit_code = sequencer::exit_code(*res.record);
+  return res;
+}
+
+int cmd_run(const Options& o) {
+  // The terminal is asked only when stdin is one (a scanner is a keyboard), never a pipe or /dev/null.
+  Prompt prompt;
+  if (::isatty(STDIN_FILENO)) prompt = {&std::cin, &std::cerr};
+  const auto res = screen_fixture(o, prompt, {});
+  if (!res.refused.empty()) {
+    std::cerr << res.refused << "\nnothing was moved.\n";
+    return kExitInvalidInput;
+  }
+  to_stdout([&] { print_run_verdicts(*res.record); });
+  return res.exit_code;
 }
 
 int cmd_analyze(const Options& o) {

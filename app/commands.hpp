@@ -1,8 +1,15 @@
 #pragma once
 // The subcommands of the tumblerig CLI; each returns the process exit code (sequencer/exit_codes.hpp).
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "app/serials.hpp"
+#include "sequencer/exit_codes.hpp"
+#include "sequencer/progress.hpp"
+#include "sequencer/record.hpp"
 
 namespace tr::app {
 
@@ -25,9 +32,26 @@ struct Options {
   std::string serials_file;          // --serials FILE
   bool no_serials = false;           // --no-serials: a lab run
   std::string operator_name, lot;
+  std::string listen = "127.0.0.1:8080";  // serve: ADDR:PORT
 };
 
+// The screening run that `tumblerig run` and the operator panel (`tumblerig serve`) both make: load
+// and check the inputs, give every socket its serial, create the run folder, build the station,
+// run the sequencer, write the outputs. One function, so the panel writes exactly what `run` writes.
+struct ScreeningHooks {
+  std::function<void(const std::string& dir)> folder_ready;  // the run folder exists; nothing moved yet
+  sequencer::ProgressHook progress;                            // after every stop
+};
+struct ScreeningResult {
+  std::string refused;  // why nothing was moved (invalid input, serials, output folder): exit 2
+  std::string dir;      // the run folder
+  std::optional<sequencer::RunRecord> record;
+  int exit_code = sequencer::kExitInvalidInput;
+};
+ScreeningResult screen_fixture(const Options& o, const Prompt& prompt, const ScreeningHooks& hooks);
+
 int cmd_run(const Options& o);
+int cmd_serve(const Options& o);  // app/panel_server.cpp
 int cmd_validate(const Options& o);
 int cmd_analyze(const Options& o);
 int cmd_probe(const Options& o);

@@ -1,6 +1,7 @@
 // tumblerig: end-of-line screening of MEMS accelerometers on a stepper turntable.
 //   tumblerig run RECIPE [--rig RIG.json] [--out DIR [--overwrite]]
 //                 (--serial SOCKET=SN ... | --serials FILE | --no-serials | a terminal prompt) [--operator O] [--lot L]
+//   tumblerig serve [--rig RIG] [--recipe RECIPE] [--listen ADDR:PORT]   (the operator panel)
 //   tumblerig validate RECIPE [--rig RIG.json]
 //   tumblerig analyze CAPTURE.csv --recipe RECIPE [--out DIR]
 //   tumblerig limits RECIPE [--parts N] [--false-reject A] [--seed S]
@@ -48,6 +49,16 @@ int main(int argc, char** argv) {
                 "A lab run: no serials, no per-DUT records (without serials, a terminal is asked, else exit 2)");
   run->add_option("--operator", o.operator_name, "Who runs the station (into report and per-DUT records)");
   run->add_option("--lot", o.lot, "The lot (batch) the parts come from (into report and per-DUT records)");
+
+  auto* serve = app.add_subcommand(
+      "serve", "The operator panel: a local web page to scan serials, Start/Stop runs and see live progress and verdicts");
+  serve->add_option("--recipe", o.recipe, "Recipe JSON the panel runs (needed: the fixture map is its devices)");
+  serve->add_option("--rig", o.rig, "Rig config JSON (default: the built-in simulated rig)");
+  serve->add_option("--listen", o.listen,
+                    "ADDR:PORT (default 127.0.0.1:8080); any other address needs a token (rig panel_token or "
+                    "TUMBLERIG_PANEL_TOKEN)");
+  serve->add_option("--capture-mode", o.capture_mode, "fifo or poll (overrides the recipe's capture.mode)")
+      ->check(CLI::IsMember({"poll", "fifo"}));
 
   auto* validate = app.add_subcommand("validate", "Check a recipe (and rig config) without touching the rig");
   validate->add_option("recipe", o.recipe, "Recipe JSON")->required();
@@ -107,6 +118,7 @@ int main(int argc, char** argv) {
   spdlog::set_level(o.quiet ? spdlog::level::warn : spdlog::level::info);
 
   if (*run) return tr::app::cmd_run(o);
+  if (*serve) return tr::app::cmd_serve(o);
   if (*validate) return tr::app::cmd_validate(o);
   if (*analyze) return tr::app::cmd_analyze(o);
   if (*probe) return tr::app::cmd_probe(o);

@@ -117,6 +117,7 @@ struct RigConfig {
   std::vector<std::pair<std::string, std::string>> buses;  // name -> device path (linux); default /dev/<name>
   SimWorldConfig sim;
   std::vector<SocketConfig> sockets;  // empty: each recipe device is its own socket (dut_socket())
+  std::string panel_token;  // the operator panel's access token; empty: none (tumblerig serve)
 };
 
 }  // namespace tr::config

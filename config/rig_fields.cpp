@@ -329,6 +329,13 @@ const Table& rig_table() {
           {.key = "buses", .type = Type::map, .pattern = "^/",
            .expected = "an absolute device path such as \"/dev/i2c-1\"", .default_text = "/dev/<name>",
            .description = "Bus name to device node, e.g. {\"i2c-1\": \"/dev/i2c-1\"}.", .only_kind = "linux"},
+          // A token of printable ASCII, long enough not to be guessed; the panel compares it whole.
+          field(&R::panel_token,
+                {.key = "panel_token", .type = Type::string, .pattern = "^[!-~]{16,256}$",
+                 .expected = "16 to 256 printable ASCII characters without spaces",
+                 .default_text = "none (the environment's TUMBLERIG_PANEL_TOKEN, else the panel serves 127.0.0.1 only)",
+                 .description = "The operator panel's access token (`tumblerig serve`): every request must carry "
+                                "it. Required to listen on any address but 127.0.0.1."}),
           {.key = "sockets", .type = Type::array, .expected = "an array of sockets",
            .default_text = "each recipe device is a socket: label its id, number its place in the recipe",
            .description = "The fixture's device positions; every recipe device must sit in one. Labels and "

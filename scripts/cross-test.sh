@@ -25,7 +25,8 @@ shift
 
 # Eigen, nlohmann-json and CLI11 are headers in /usr/share (architecture all): the host's serve.
 host_pkgs=(g++-$triplet qemu-user-static cmake make pkg-config libeigen3-dev nlohmann-json3-dev libcli11-dev)
-target_pkgs=(libspdlog-dev:$arch libfmt-dev:$arch libgpiod-dev:$arch libgtest-dev:$arch libgmock-dev:$arch)
+target_pkgs=(libspdlog-dev:$arch libfmt-dev:$arch libgpiod-dev:$arch libgtest-dev:$arch libgmock-dev:$arch
+             libcpp-httplib-dev:$arch)
 tr_need dpkg apt-get "this needs Debian's dpkg and apt (Debian 12)"
 if ! dpkg --print-foreign-architectures | grep -qx "$arch"; then
   echo "cross-test: dpkg --add-architecture $arch" >&2

@@ -20,7 +20,7 @@ fi
 if [[ -n $runs ]]; then limit=(-runs="$runs"); else limit=(-max_total_time="$seconds"); fi
 
 # libclang-rt-14-dev: libFuzzer and the sanitizer runtimes (clang alone, without recommends, lacks them)
-tr_ensure_pkgs clang libclang-rt-14-dev g++ cmake make pkg-config libeigen3-dev nlohmann-json3-dev libspdlog-dev libcli11-dev libgpiod-dev
+tr_ensure_pkgs clang libclang-rt-14-dev g++ cmake make pkg-config libeigen3-dev nlohmann-json3-dev libspdlog-dev libcli11-dev libgpiod-dev libcpp-httplib-dev
 tr_hint "CMake could not configure the fuzz build with clang++: see its message above"
 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DTUMBLERIG_FUZZ=ON \
   -DTUMBLERIG_BUILD_TESTS=OFF >/dev/null

@@ -10,7 +10,7 @@ cd "$(dirname "$0")/.."
 TR_SCRIPT=sanitize-test
 source scripts/lib/common.sh
 
-tr_ensure_pkgs g++ cmake make pkg-config libeigen3-dev nlohmann-json3-dev libspdlog-dev libcli11-dev libgpiod-dev \
+tr_ensure_pkgs g++ cmake make pkg-config libeigen3-dev nlohmann-json3-dev libspdlog-dev libcli11-dev libgpiod-dev libcpp-httplib-dev \
   git libgtest-dev libgmock-dev python3-jsonschema
 build=build-asan
 tr_hint "CMake could not configure the sanitizer build: see its message above"

@@ -14,9 +14,11 @@ case ${1:-} in
   *) tr_die "unknown argument '$1'" "usage: scripts/setup.sh [--tests]" ;;
 esac
 
+# libcpp-httplib-dev: the operator panel's web server (tumblerig serve).
 build_packages=(g++ cmake make pkg-config libeigen3-dev nlohmann-json3-dev libspdlog-dev libcli11-dev
-                libgpiod-dev git)
-test_packages=(libgtest-dev libgmock-dev python3-jsonschema)
+                libgpiod-dev libcpp-httplib-dev git)
+# chromium, chromium-driver, python3-selenium: the panel's tests in a real browser (label browser).
+test_packages=(libgtest-dev libgmock-dev python3-jsonschema chromium chromium-driver python3-selenium)
 
 packages=("${build_packages[@]}")
 ((with_tests)) && packages+=("${test_packages[@]}")

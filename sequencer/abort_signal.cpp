@@ -22,4 +22,6 @@ const std::atomic<bool>& install_abort_signals() {
 
 void clear_abort_flag() { g_abort.store(false); }
 
+void request_abort() { g_abort.store(true); }
+
 }  // namespace tr::sequencer

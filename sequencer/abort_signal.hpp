@@ -10,5 +10,8 @@ namespace tr::sequencer {
 // Installs the handlers (idempotent) and returns the flag they set.
 const std::atomic<bool>& install_abort_signals();
 void clear_abort_flag();
+// The operator panel's Stop button (`tumblerig serve`): sets the very flag the handlers set, so a
+// Stop ends the run exactly as SIGINT does (motor stopped at the next step, disabled, ABORTED).
+void request_abort();
 
 }  // namespace tr::sequencer

@@ -48,7 +48,7 @@ AxisMotion axis_motion(rig::Turntable& t, std::vector<MoveAtStop> moves) {
 class Screening {
  public:
   Screening(const config::Recipe& recipe, Station& st, const RunOptions& opt)
-      : recipe_(recipe), st_(st), opt_(opt), mode_(opt.capture_mode.value_or(recipe.capture.mode)), progress_(opt.progress) {
+      : recipe_(recipe), st_(st), opt_(opt), mode_(opt.capture_mode.value_or(recipe.capture.mode)), progress_(opt.progress, opt.progress_hook) {
     rec_ = new_record(recipe, st.kind, st.name);
     rec_.seed = st.seed;
     rec_.identity = opt.identity;

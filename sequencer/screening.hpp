@@ -12,6 +12,7 @@
 
 #include "config/recipe.hpp"
 #include "sequencer/lockstep_capture.hpp"
+#include "sequencer/progress.hpp"
 #include "sequencer/record.hpp"
 #include "sequencer/sink.hpp"
 #include "sequencer/station.hpp"
@@ -28,7 +29,8 @@ struct RunOptions {
   std::vector<RecordSink*> sinks;  // further outputs (JUnit XML, ...), after report.json and capture.csv
   std::optional<CaptureMode> capture_mode;  // overrides the recipe's capture.mode
   const std::atomic<bool>* abort = nullptr;  // set by SIGINT/SIGTERM: the run ends ABORTED
-  bool progress = true;
+  bool progress = true;  // the terminal's progress line (sequencer/progress.hpp)
+  ProgressHook progress_hook;  // the same progress to a caller (the operator panel), even without it
   // The paper's conclusion: write the measured offsets into MPU-9250 offset registers and verify.
   bool write_offset_registers = false;
   // Who screens which lot with which inputs (issue 11), copied into the record.

@@ -2,7 +2,11 @@
 # lines and I2C bus are simulated.
 file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(test_e2e ${srcs})
-target_link_libraries(test_e2e PRIVATE tr_station tr_config GTest::gmock GTest::gtest GTest::gtest_main)
+# cpp-httplib: the operator panel's HTTP-level tests (test_panel_http.cpp) are its client.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+target_link_libraries(test_e2e PRIVATE tr_station tr_config GTest::gmock GTest::gtest GTest::gtest_main
+                                       PkgConfig::HTTPLIB)
 target_compile_definitions(test_e2e PRIVATE TUMBLERIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                             TUMBLERIG_BINARY="$<TARGET_FILE:tumblerig>"
                                             # what runs the target's binary in a cross-test (qemu-user)
