@@ -180,7 +180,10 @@ function show(s) {
     $('bar').style.width = (100 * s.stop.done / Math.max(1, s.stop.total)) + '%';
   }
   if (running && s.run !== shownRun) { $('results').innerHTML = ''; }
-  if (s.phase === 'finished' && s.run !== shownRun) { shownRun = s.run; refreshRuns(); }
+  if (s.phase === 'finished' && s.run !== shownRun) {
+    shownRun = s.run;
+    refreshRuns().then(() => $('results').scrollIntoView({block: 'start'}));
+  }
   if (s.phase === 'running') shownRun = null;
 }
 const events = new EventSource('/events');
@@ -198,10 +201,10 @@ std::string dial_svg() {
   return "<svg id=\"dial\" viewBox=\"0 0 200 200\" role=\"img\" aria-label=\"turntable angle\">"
          "<circle cx=\"100\" cy=\"100\" r=\"92\" fill=\"#f9fafb\" stroke=\"#374151\" stroke-width=\"3\"/>" +
          ticks +
-         "<text x=\"100\" y=\"40\" text-anchor=\"middle\" font-size=\"11\" fill=\"#555\">0°</text>"
-         "<text x=\"166\" y=\"104\" text-anchor=\"middle\" font-size=\"11\" fill=\"#555\">90°</text>"
-         "<text x=\"100\" y=\"170\" text-anchor=\"middle\" font-size=\"11\" fill=\"#555\">180°</text>"
-         "<text x=\"34\" y=\"104\" text-anchor=\"middle\" font-size=\"11\" fill=\"#555\">270°</text>"
+         "<text x=\"100\" y=\"44\" text-anchor=\"middle\" font-size=\"11\" fill=\"#555\">0°</text>"
+         "<text x=\"160\" y=\"104\" text-anchor=\"middle\" font-size=\"11\" fill=\"#555\">90°</text>"
+         "<text x=\"100\" y=\"164\" text-anchor=\"middle\" font-size=\"11\" fill=\"#555\">180°</text>"
+         "<text x=\"40\" y=\"104\" text-anchor=\"middle\" font-size=\"11\" fill=\"#555\">270°</text>"
          "<g id=\"needle\" transform=\"rotate(0 100 100)\"><line x1=\"100\" y1=\"100\" x2=\"100\" y2=\"22\" "
          "stroke=\"#2563eb\" stroke-width=\"5\" stroke-linecap=\"round\"/><circle cx=\"100\" cy=\"22\" r=\"6\" "
          "fill=\"#2563eb\"/></g><circle cx=\"100\" cy=\"100\" r=\"7\" fill=\"#1f2937\"/>"
@@ -279,7 +282,9 @@ std::string panel_page(const PanelInfo& info, const std::vector<PanelRun>& last_
                      "<title>tumblerig panel</title><style>") +
          kStyle + "</style></head><body data-phase=\"idle\" data-pattern=\"" + html_escape(info.serial_pattern) +
          "\"><header><h1>tumblerig</h1><div class=\"meta\">" + meta +
-         "</div><button id=\"fullscreen\" title=\"full size, for touch screens\">⛶ full size</button></header><main>"
+         "</div><button id=\"fullscreen\" title=\"full size, for touch screens\"><svg width=\"14\" height=\"14\" "
+         "viewBox=\"0 0 14 14\" fill=\"none\" stroke=\"currentColor\" stroke-width=\"2\"><path d=\"M1 5V1h4M9 1h4v4M13 "
+         "9v4H9M5 13H1V9\"/></svg> full size</button></header><main>"
          "<section><h2>Fixture</h2><div class=\"sockets\" id=\"sockets\">" +
          sockets +
          "</div><div class=\"who\"><input id=\"operator\" placeholder=\"operator\" maxlength=\"128\">"

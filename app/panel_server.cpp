@@ -1,8 +1,6 @@
 // `tumblerig serve`: the operator panel. A local web server (cpp-httplib) with one page, live
 // progress by server-sent events, and Start/Stop for the very run `tumblerig run` makes
 // (screen_fixture, app/commands.hpp). One run at a time; Stop sets SIGINT's abort flag.
-#include <httplib.h>
-
 #include <algorithm>
 #include <atomic>
 #include <condition_variable>
@@ -26,6 +24,9 @@
 #include "config/recipe_parser.hpp"
 #include "config/rig_config_parser.hpp"
 #include "sequencer/abort_signal.hpp"
+
+// Last: <httplib.h> brings <resolv.h>, whose `_res` macro would rename Eigen's parameters.
+#include <httplib.h>
 
 namespace tr::app {
 
@@ -279,7 +280,8 @@ int cmd_serve(const Options& o) {
     Options run = o;
     run.out.clear();  // a new folder under ./runs/, as `tumblerig run` without --out
     run.serials.clear();
-    for (const auto& [label, serial] : body.value("serials", json::object()).items()) {
+    const json serials = body.value("serials", json::object());
+    for (const auto& [label, serial] : serials.items()) {
       if (!serial.is_string()) return reply_json(res, 400, {{"error", "socket " + label + ": the serial is not text"}});
       if (!serial.get<std::string>().empty()) run.serials.push_back(label + "=" + serial.get<std::string>());
     }

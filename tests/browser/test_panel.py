@@ -184,8 +184,10 @@ class PanelInTheBrowser(unittest.TestCase):
             # The last runs, with a link into the run folder.
             link = d.find_element(By.CSS_SELECTOR, "#runs tr.run a")
             self.assertIn("/runs/" + os.path.basename(folder) + "/", link.get_attribute("href"))
+            d.set_window_size(1400, 1500)  # the whole page: verdicts with their failing checks
             d.execute_script("window.scrollTo(0, 0);")
             d.save_screenshot(os.path.join(self.shots, "panel-verdicts.png"))
+            d.set_window_size(1400, 1050)
             errors = [e for e in d.get_log("browser") if e["level"] == "SEVERE"]
             self.assertEqual(errors, [])
         finally:

@@ -3,7 +3,6 @@
 // (409), Stop as SIGINT's path, text from input escaped, run folders served read-only. The page in
 // a real browser: tests/browser/test_panel.py.
 #include <gtest/gtest.h>
-#include <httplib.h>
 
 #include <chrono>
 #include <csignal>
@@ -11,6 +10,9 @@
 #include <thread>
 
 #include "e2e_support.hpp"
+
+// Last: <httplib.h> brings <resolv.h>, whose `_res` macro would rename Eigen's parameters.
+#include <httplib.h>
 
 namespace fs = std::filesystem;
 
