@@ -90,11 +90,11 @@ h2{font-size:1.05em;margin:0 0 .6em}
 .bar div{height:100%;width:0;background:#2563eb;transition:width .2s}
 .results{grid-column:1/-1}
 .run-banner{font-size:1.2em;font-weight:700;margin-bottom:.6em;overflow-wrap:anywhere}
-.verdicts{display:grid;grid-template-columns:repeat(auto-fill,minmax(220px,1fr));gap:.8em}
+.verdicts{display:grid;grid-template-columns:repeat(auto-fill,minmax(220px,1fr));gap:.8em;align-items:start}
 .verdict{border-radius:.5em;padding:.7em;color:#fff;background:#6b7280}
 .verdict .big{font-size:3.2em;font-weight:800;letter-spacing:.04em;line-height:1.1}
 .verdict .serial{font-family:ui-monospace,monospace;overflow-wrap:anywhere}
-.verdict ul{margin:.4em 0 0;padding-left:1.1em;font-size:.85em;overflow-wrap:anywhere}
+.verdict ul{margin:.4em 0 0;padding-left:1.1em;font-size:.85em;overflow-wrap:anywhere;max-height:14em;overflow-y:auto}
 .PASS{background:#15803d}.FAIL{background:#b91c1c}.ERROR{background:#b45309}.ABORTED{background:#6b21a8}
 .run-banner.PASS,.run-banner.FAIL,.run-banner.ERROR,.run-banner.ABORTED{color:#fff;padding:.3em .6em;border-radius:.3em}
 table{border-collapse:collapse;width:100%;font-size:.9em}

@@ -317,7 +317,13 @@ int cmd_serve(const Options& o) {
         }
         live.changed.notify_all();
       };
-      const auto result = screen_fixture(run, Prompt{}, hooks);
+      ScreeningResult result;
+      try {
+        result = screen_fixture(run, Prompt{}, hooks);
+      } catch (const std::exception& e) {  // not expected (the run reports its faults), but never a dead panel
+        spdlog::error("panel run: {}", e.what());
+        if (result.refused.empty()) result.refused = e.what();
+      }
       if (!told) began->set_value({"", result.refused.empty() ? "the run did not start" : result.refused});
       {
         std::lock_guard l(live.m);

@@ -145,17 +145,17 @@ class PanelInTheBrowser(unittest.TestCase):
             self.wait(lambda: all("ok" in i.get_attribute("class") for i in inputs), 10)
             d.save_screenshot(os.path.join(self.shots, "panel-idle.png"))
 
+            # Every value the stop counter shows, as the events change it.
+            self.js("window.__stops = []; new MutationObserver(() => window.__stops.push("
+                    "document.getElementById('stopno').textContent)).observe(document.getElementById('stopno'),"
+                    " {childList: true, characterData: true, subtree: true});")
             # Start by the space bar (focus not in a text field).
             self.js("document.activeElement.blur();")
             ActionChains(d).send_keys(" ").perform()
             self.wait(lambda: d.find_element(By.TAG_NAME, "body").get_attribute("data-phase") == "running", 20)
-            seen = set()
-            def progressed():
-                seen.add(d.find_element(By.ID, "stopno").text)
-                return d.find_element(By.TAG_NAME, "body").get_attribute("data-phase") == "finished"
-            self.wait(progressed)
-            seen.discard("–")
-            self.assertGreater(len(seen), 1, "no live progress seen: %s" % seen)
+            self.wait(lambda: d.find_element(By.TAG_NAME, "body").get_attribute("data-phase") == "finished")
+            seen = set(self.js("return window.__stops;"))
+            self.assertGreaterEqual(len(seen), 5, "too little live progress seen: %s" % seen)
             self.assertTrue(self.js("return window.__notReloaded === true;"), "the page was reloaded")
             self.wait(lambda: len(d.find_elements(By.CSS_SELECTOR, "#results .verdict")) == 8, 20)
             self.assertEqual(d.find_element(By.ID, "dialtext").text, "345°")  # the last stop of the Y sweep

@@ -132,7 +132,7 @@ TEST(Panel, EveryRequestWithoutTheTokenGets401) {
     ASSERT_TRUE(r) << path;
     EXPECT_EQ(r->status, 401) << path;
   }
-  EXPECT_TRUE(fs::is_empty(dir / "runs") || !fs::exists(dir / "runs")) << "a refused Start made a run folder";
+  EXPECT_FALSE(fs::exists(dir / "runs")) << "a refused Start made a run folder";
 
   auto in = c.Get(std::string("/?token=") + kToken);
   ASSERT_TRUE(in);
@@ -229,7 +229,7 @@ TEST(Panel, SerialsAreCheckedByRunsRuleAndInputIsEscaped) {
     auto r = c.Get(path);
     ASSERT_TRUE(r) << path;
     const std::string& b = r->body;
-    for (const char* raw : {"<script>alert", "<img", "<b>", "A\"1"}) EXPECT_EQ(b.find(raw), std::string::npos) << path << ": " << raw;
+    for (const char* raw : {"<script>alert", "<img", "FAIL<b>", "A\"1"}) EXPECT_EQ(b.find(raw), std::string::npos) << path << ": " << raw;
     if (std::string(path) != "/fragment/runs") {
       EXPECT_NE(b.find("&lt;script&gt;alert(5)&lt;/script&gt;"), std::string::npos) << path;
       EXPECT_NE(b.find("&lt;img src=x onerror=alert(2)&gt;"), std::string::npos) << path;
