@@ -1,6 +1,7 @@
 // tumblerig: end-of-line screening of MEMS accelerometers on a stepper turntable.
 //   tumblerig run RECIPE [--rig RIG.json] [--out DIR [--overwrite]]
 //                 (--serial SOCKET=SN ... | --serials FILE | --no-serials | a terminal prompt) [--operator O] [--lot L]
+//   tumblerig serve [--rig RIG] [--recipe RECIPE] [--listen ADDR:PORT]   (the operator panel)
 //   tumblerig validate RECIPE [--rig RIG.json]
 //   tumblerig analyze CAPTURE.csv --recipe RECIPE [--out DIR]
 //   tumblerig limits RECIPE [--parts N] [--false-reject A] [--seed S]
@@ -53,6 +54,16 @@ int main(int argc, char** argv) {
   run->add_option("--lot", o.lot, "The lot (batch) the parts come from (into report and per-DUT records)");
   run->add_option("--db", o.db, "Results store: a SQLite path or a postgresql:// URI (default: the rig config's store.db)");
   run->add_flag("--retest", o.retest, "Test a serial that already passed (within the recipe's retest.max_attempts)");
+
+  auto* serve = app.add_subcommand(
+      "serve", "The operator panel: a local web page to scan serials, Start/Stop runs and see live progress and verdicts");
+  serve->add_option("--recipe", o.recipe, "Recipe JSON the panel runs (needed: the fixture map is its devices)");
+  serve->add_option("--rig", o.rig, "Rig config JSON (default: the built-in simulated rig)");
+  serve->add_option("--listen", o.listen,
+                    "ADDR:PORT (default 127.0.0.1:8080); any other address needs a token (rig panel_token or "
+                    "TUMBLERIG_PANEL_TOKEN)");
+  serve->add_option("--capture-mode", o.capture_mode, "fifo or poll (overrides the recipe's capture.mode)")
+      ->check(CLI::IsMember({"poll", "fifo"}));
 
   auto* validate = app.add_subcommand("validate", "Check a recipe (and rig config) without touching the rig");
   validate->add_option("recipe", o.recipe, "Recipe JSON")->required();
@@ -137,6 +148,7 @@ int main(int argc, char** argv) {
   spdlog::set_level(o.quiet ? spdlog::level::warn : spdlog::level::info);
 
   if (*run) return tr::app::cmd_run(o);
+  if (*serve) return tr::app::cmd_serve(o);
   if (*validate) return tr::app::cmd_validate(o);
   if (*analyze) return tr::app::cmd_analyze(o);
   if (*probe) return tr::app::cmd_probe(o);

@@ -123,6 +123,7 @@ struct RigConfig {
   SimWorldConfig sim;
   std::vector<SocketConfig> sockets;  // empty: each recipe device is its own socket (dut_socket())
   StoreConfig store;
+  std::string panel_token;  // the operator panel's access token; empty: none (tumblerig serve)
 };
 
 }  // namespace tr::config

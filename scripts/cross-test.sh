@@ -27,7 +27,7 @@ shift
 # Boost's headers (for SOCI's) are the same on every architecture: the host's serve too.
 host_pkgs=(g++-$triplet qemu-user-static cmake make pkg-config libeigen3-dev nlohmann-json3-dev libcli11-dev libboost-dev sqlite3)
 target_pkgs=(libspdlog-dev:$arch libfmt-dev:$arch libgpiod-dev:$arch libgtest-dev:$arch libgmock-dev:$arch
-             libsoci-dev:$arch libsqlite3-dev:$arch)
+             libsoci-dev:$arch libsqlite3-dev:$arch libcpp-httplib-dev:$arch)
 tr_need dpkg apt-get "this needs Debian's dpkg and apt (Debian 12)"
 if ! dpkg --print-foreign-architectures | grep -qx "$arch"; then
   echo "cross-test: dpkg --add-architecture $arch" >&2

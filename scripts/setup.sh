@@ -14,14 +14,15 @@ case ${1:-} in
   *) tr_die "unknown argument '$1'" "usage: scripts/setup.sh [--tests]" ;;
 esac
 
+# libcpp-httplib-dev: the operator panel's web server (tumblerig serve).
 # libsoci-dev: the results store (SQLite and PostgreSQL backends); its headers include Boost's
 # (Debian's package does not depend on libboost-dev) and <sqlite3.h>.
 build_packages=(g++ cmake make pkg-config libeigen3-dev nlohmann-json3-dev libspdlog-dev libcli11-dev
-                libgpiod-dev git libsoci-dev libboost-dev libsqlite3-dev)
+                libgpiod-dev libcpp-httplib-dev git libsoci-dev libboost-dev libsqlite3-dev)
 # postgresql: the throwaway cluster of the store tests and benchmark (tests/pg/pg_cluster.sh); sqlite3 and
 # psql (postgresql-client, with postgresql): independent SQL clients the store tests check against.
 test_packages=(libgtest-dev libgmock-dev python3-jsonschema postgresql sqlite3
-                chromium chromium-driver python3-selenium)
+                chromium chromium-driver python3-selenium)  # the browser tests (label browser)
 
 packages=("${build_packages[@]}")
 ((with_tests)) && packages+=("${test_packages[@]}")
