@@ -87,7 +87,8 @@ TEST(LineOfStations, TwoStationsAtOnceIntoOnePostgresqlDatabase) {
   const std::string both = "( " + shift(rig(dir, "st-A"), dir / "A", uri, "A", runs) + " ) & a=$!; ( " +
                            shift(rig(dir, "st-B"), dir / "B", uri, "B", runs) + " ) & b=$!; wait $a && wait $b";
   std::string out;
-  ASSERT_EQ(sh("bash -c " + q(both), &out), 0) << out;
+  std::ofstream(dir / "two.sh") << both << "\n";  // a file: the command lines hold quotes of their own
+  ASSERT_EQ(sh("bash " + q((dir / "two.sh").string()), &out), 0) << out;
   EXPECT_EQ(pg_count(pg, uri, "SELECT COUNT(*) FROM runs"), 2 * runs);
   EXPECT_EQ(pg_count(pg, uri, "SELECT COUNT(*) FROM dut_tests"), 2 * runs * 8);
   EXPECT_EQ(pg_count(pg, uri, "SELECT COUNT(*) FROM dut_tests WHERE station = 'st-A'"), runs * 8);
