@@ -21,7 +21,8 @@ std::string serials(const std::string& prefix) {
 }
 
 long long sql_count(const fs::path& db, const std::string& query) {
-  const auto r = e2e::run_shell("sqlite3 " + q(db.string()) + " " + q(query), true);
+  // In double quotes: the queries hold single-quoted SQL strings (and no '"', '$' or '`').
+  const auto r = e2e::run_shell("sqlite3 " + q(db.string()) + " \"" + query + "\"", true);
   return r.code == 0 ? std::stoll(r.out) : -1;
 }
 
