@@ -5,12 +5,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "tests/pg/pg_cluster.hpp"
+#include "tests/quality/yield_sql.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -77,6 +79,28 @@ long long document_measurements(const fs::path& root) {
   return m;
 }
 
+// psql's rows as text fields, for the yield-against-SQL comparison.
+tr_test::SqlRows psql_rows(const tr_test::PgCluster& pg, const std::string& uri) {
+  return [&pg, uri](const std::string& sql) {
+    std::vector<std::vector<std::string>> rows;
+    std::istringstream lines(pg.psql(uri, sql));
+    for (std::string line; std::getline(lines, line);) {
+      std::vector<std::string> fields;
+      std::istringstream f(line);
+      for (std::string v; std::getline(f, v, '\t');) fields.push_back(v);
+      if (!line.empty() && line.back() == '\t') fields.emplace_back();
+      rows.push_back(fields);
+    }
+    return rows;
+  };
+}
+
+json yield_json(const std::string& uri, const std::string& filters) {
+  std::string out;
+  EXPECT_EQ(sh(tumblerig() + " yield --json --db " + q(uri) + " " + filters + " 2>/dev/null", &out), 0) << out;
+  return json::parse(out);
+}
+
 }  // namespace
 
 TEST(LineOfStations, TwoStationsAtOnceIntoOnePostgresqlDatabase) {
@@ -98,6 +122,14 @@ TEST(LineOfStations, TwoStationsAtOnceIntoOnePostgresqlDatabase) {
   EXPECT_EQ(pg_count(pg, uri, "SELECT COUNT(*) FROM measurements"), document_measurements(dir));
   EXPECT_EQ(pg_count(pg, uri, "SELECT COUNT(*) FROM dut_tests t JOIN runs r ON r.id = t.run_id WHERE r.station <> t.station"), 0);
   EXPECT_EQ(pg_count(pg, uri, "SELECT COUNT(*) FROM schema_migrations"), 1);
+  // What the line reads: `tumblerig yield` over both stations' rows agrees with plain SQL.
+  const auto rows = psql_rows(pg, uri);
+  const json all = yield_json(uri, "");
+  EXPECT_EQ(all.at("tested").get<long long>(), 2 * runs * 8);
+  EXPECT_EQ(all.at("per_station").size(), 2u);
+  tr_test::expect_yield_matches_sql(rows, all, "1 = 1");
+  tr_test::expect_yield_matches_sql(rows, yield_json(uri, "--station st-A"), "station = 'st-A'");
+  tr_test::expect_yield_matches_sql(rows, yield_json(uri, "--station st-B"), "station = 'st-B'");
 }
 
 TEST(LineOfStations, PostgresqlStoppedMidShiftQueuesAndDbSyncUploads) {
