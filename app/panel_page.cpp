@@ -100,6 +100,7 @@ h2{font-size:1.05em;margin:0 0 .6em}
 table{border-collapse:collapse;width:100%;font-size:.9em}
 td,th{border-bottom:1px solid #e5e7eb;padding:.3em .4em;text-align:left;vertical-align:top;overflow-wrap:anywhere}
 td.outcome span{color:#fff;padding:0 .4em;border-radius:.2em}
+th,td.outcome,td.files{white-space:nowrap;overflow-wrap:normal}
 .muted{color:#666}
 :fullscreen body{font-size:20px}
 )CSS";
@@ -258,7 +259,7 @@ std::string runs_fragment(const std::vector<PanelRun>& runs) {
     }
     out += "<tr class=\"run\"><td>" + html_escape(r.folder) + "</td><td class=\"outcome\"><span class=\"" +
            outcome_class(outcome) + "\">" + html_escape(outcome.empty() ? "–" : outcome) + "</span></td><td>" +
-           sockets + "</td><td>" +
+           sockets + "</td><td class=\"files\">" +
            (r.has_report_html ? "<a class=\"report-html\" href=\"" + base + "report.html\">report.html</a> " : "") +
            (r.report.is_object() ? "<a href=\"" + base + "report.json\">report.json</a>" : "") + "</td></tr>";
   }

@@ -212,6 +212,7 @@ RigConfig parse_rig_config(const json& j, const std::string& source) {
   const Need linux_need = is_linux ? Need::required : Need::optional;
   if (auto v = read_field(top, t.at("$schema"))) (void)v;
   if (auto v = read_field(top, t.at("station"), linux_need)) t.at("station").assign(&rig, *v);
+  if (auto v = read_field(top, t.at("panel_token"))) t.at("panel_token").assign(&rig, *v);
   if (const json* v = top.get("table", linux_need, t.at("table").expected))
     rig.table = parse_axis(*v, "/table", issues, "table", is_linux);
   if (auto v = read_field(top, t.at("changeover"))) t.at("changeover").assign(&rig, *v);
