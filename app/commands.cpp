@@ -182,8 +182,6 @@ void print_analysis_verdicts(const sequencer::RunRecord& r) {
   print_outcome(r, "");
 }
 
-std::string store_locator(const Options& o, const config::RigConfig& rig) { return o.db.empty() ? rig.store.db : o.db; }
-
 // Where this station's queued runs are: ./runs (the default run folders) and the folder --out's
 // run folder sits in.
 std::vector<std::string> queue_roots(const Options& o) {
@@ -226,6 +224,8 @@ std::string apply_retest_policy(const Options& o, const Inputs& in, std::map<std
 }
 
 }  // namespace
+
+std::string store_locator(const Options& o, const config::RigConfig& rig) { return o.db.empty() ? rig.store.db : o.db; }
 
 int cmd_db_sync(const Options& o) {
   std::string loc = o.db;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "app/serials.hpp"
+#include "config/rig_config.hpp"
 #include "sequencer/exit_codes.hpp"
 #include "sequencer/progress.hpp"
 #include "sequencer/record.hpp"
@@ -61,7 +62,9 @@ struct ScreeningResult {
 ScreeningResult screen_fixture(const Options& o, const Prompt& prompt, const ScreeningHooks& hooks);
 
 int cmd_run(const Options& o);
-int cmd_serve(const Options& o);  // app/panel_server.cpp
+int cmd_serve(const Options& o);
+// The results store a run writes to: --db, else the rig config's store.db.
+std::string store_locator(const Options& o, const config::RigConfig& rig);  // app/panel_server.cpp
 int cmd_validate(const Options& o);
 int cmd_analyze(const Options& o);
 int cmd_probe(const Options& o);

@@ -1,7 +1,7 @@
 // tumblerig: end-of-line screening of MEMS accelerometers on a stepper turntable.
 //   tumblerig run RECIPE [--rig RIG.json] [--out DIR [--overwrite]]
 //                 (--serial SOCKET=SN ... | --serials FILE | --no-serials | a terminal prompt) [--operator O] [--lot L]
-//   tumblerig serve [--rig RIG] [--recipe RECIPE] [--listen ADDR:PORT]   (the operator panel)
+//   tumblerig serve [--rig RIG] [--recipe RECIPE] [--listen ADDR:PORT] [--db LOC]   (the operator panel)
 //   tumblerig validate RECIPE [--rig RIG.json]
 //   tumblerig analyze CAPTURE.csv --recipe RECIPE [--out DIR]
 //   tumblerig limits RECIPE [--parts N] [--false-reject A] [--seed S]
@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
   serve->add_option("--listen", o.listen,
                     "ADDR:PORT (default 127.0.0.1:8080); any other address needs a token (rig panel_token or "
                     "TUMBLERIG_PANEL_TOKEN)");
+  serve->add_option("--db", o.db, "Results store the runs write to and the shift's yield reads (default: the rig config's store.db)");
   serve->add_option("--capture-mode", o.capture_mode, "fifo or poll (overrides the recipe's capture.mode)")
       ->check(CLI::IsMember({"poll", "fifo"}));
 

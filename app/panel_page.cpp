@@ -2,25 +2,11 @@
 
 #include <algorithm>
 
+#include "html/escape.hpp"
+
 namespace tr::app {
 
 using nlohmann::json;
-
-std::string html_escape(const std::string& s) {
-  std::string out;
-  out.reserve(s.size() + s.size() / 8);
-  for (const char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 namespace {
 
@@ -162,6 +148,7 @@ let shownRun = null;
 async function refreshRuns() {
   $('results').innerHTML = await (await fetch('/fragment/verdicts')).text();
   $('runs').innerHTML = await (await fetch('/fragment/runs')).text();
+  $('yield').innerHTML = await (await fetch('/fragment/yield')).text();
 }
 function show(s) {
   running = s.phase === 'running';
@@ -220,25 +207,25 @@ std::string verdicts_fragment(const PanelRun* run) {
   std::string out;
   const std::string outcome = run->report.is_object() ? str(run->report, "outcome") : "";
   out += "<div class=\"run-banner " + outcome_class(outcome) + "\" id=\"run-outcome\" data-outcome=\"" +
-         html_escape(outcome) + "\">" + html_escape(run->folder) + ": " +
-         html_escape(outcome.empty() ? "no report.json" : outcome);
+         html::escape(outcome) + "\">" + html::escape(run->folder) + ": " +
+         html::escape(outcome.empty() ? "no report.json" : outcome);
   if (const std::string err = run->report.is_object() ? str(run->report, "error") : ""; !err.empty())
-    out += " — " + html_escape(err);
+    out += " — " + html::escape(err);
   out += "</div><div class=\"verdicts\">";
   for (const json* d : devices_by_socket(run->report)) {
     const std::string o = str(*d, "outcome");
     const std::string label = socket_label(*d);
-    out += "<div class=\"verdict " + outcome_class(o) + "\" data-socket=\"" + html_escape(label) + "\" data-outcome=\"" +
-           html_escape(o) + "\"><div class=\"sock\">socket " + html_escape(label) + " · " +
-           html_escape(str(*d, "id")) + " · " + html_escape(str(*d, "model")) + "</div><div class=\"serial\">" +
-           html_escape(str(*d, "serial")) + "</div><div class=\"big\">" + html_escape(o) + "</div>";
+    out += "<div class=\"verdict " + outcome_class(o) + "\" data-socket=\"" + html::escape(label) + "\" data-outcome=\"" +
+           html::escape(o) + "\"><div class=\"sock\">socket " + html::escape(label) + " · " +
+           html::escape(str(*d, "id")) + " · " + html::escape(str(*d, "model")) + "</div><div class=\"serial\">" +
+           html::escape(str(*d, "serial")) + "</div><div class=\"big\">" + html::escape(o) + "</div>";
     std::string failed;
-    if (const std::string err = str(*d, "error"); !err.empty()) failed += "<li>" + html_escape(err) + "</li>";
+    if (const std::string err = str(*d, "error"); !err.empty()) failed += "<li>" + html::escape(err) + "</li>";
     if (d->contains("checks") && (*d)["checks"].is_array())
       for (const auto& c : (*d)["checks"])
         if (c.contains("passed") && c["passed"] == false)
-          failed += "<li class=\"failed-check\"><b>" + html_escape(str(c, "name")) + "</b> " +
-                    html_escape(str(c, "message")) + "</li>";
+          failed += "<li class=\"failed-check\"><b>" + html::escape(str(c, "name")) + "</b> " +
+                    html::escape(str(c, "message")) + "</li>";
     if (!failed.empty()) out += "<ul>" + failed + "</ul>";
     out += "</div>";
   }
@@ -250,15 +237,15 @@ std::string runs_fragment(const std::vector<PanelRun>& runs) {
   std::string out = "<table><tr><th>run</th><th>outcome</th><th>sockets</th><th>files</th></tr>";
   for (const auto& r : runs) {
     const std::string outcome = r.report.is_object() ? str(r.report, "outcome") : "";
-    const std::string base = "/runs/" + html_escape(r.folder) + "/";
+    const std::string base = "/runs/" + html::escape(r.folder) + "/";
     std::string sockets;
     for (const json* d : devices_by_socket(r.report)) {
       const std::string serial = str(*d, "serial");
-      sockets += (sockets.empty() ? "" : ", ") + html_escape(socket_label(*d)) +
-                 (serial.empty() ? "" : " " + html_escape(serial)) + " " + html_escape(str(*d, "outcome"));
+      sockets += (sockets.empty() ? "" : ", ") + html::escape(socket_label(*d)) +
+                 (serial.empty() ? "" : " " + html::escape(serial)) + " " + html::escape(str(*d, "outcome"));
     }
-    out += "<tr class=\"run\"><td>" + html_escape(r.folder) + "</td><td class=\"outcome\"><span class=\"" +
-           outcome_class(outcome) + "\">" + html_escape(outcome.empty() ? "–" : outcome) + "</span></td><td>" +
+    out += "<tr class=\"run\"><td>" + html::escape(r.folder) + "</td><td class=\"outcome\"><span class=\"" +
+           outcome_class(outcome) + "\">" + html::escape(outcome.empty() ? "–" : outcome) + "</span></td><td>" +
            sockets + "</td><td class=\"files\">" +
            (r.has_report_html ? "<a class=\"report-html\" href=\"" + base + "report.html\">report.html</a> " : "") +
            (r.report.is_object() ? "<a href=\"" + base + "report.json\">report.json</a>" : "") + "</td></tr>";
@@ -269,19 +256,19 @@ std::string runs_fragment(const std::vector<PanelRun>& runs) {
 std::string panel_page(const PanelInfo& info, const std::vector<PanelRun>& last_runs, const std::string& yield_html) {
   std::string sockets;
   for (const auto& s : info.sockets)
-    sockets += "<div class=\"socket\"><div class=\"label\">" + html_escape(s.label) +
+    sockets += "<div class=\"socket\"><div class=\"label\">" + html::escape(s.label) +
                " <span class=\"muted\">#" + std::to_string(s.number) + "</span></div><div class=\"device\">" +
-               html_escape(s.device) + " · " + html_escape(s.model) +
+               html::escape(s.device) + " · " + html::escape(s.model) +
                "</div><input class=\"serial\" autocomplete=\"off\" spellcheck=\"false\" data-socket=\"" +
-               html_escape(s.label) + "\" aria-label=\"serial for socket " + html_escape(s.label) +
+               html::escape(s.label) + "\" aria-label=\"serial for socket " + html::escape(s.label) +
                "\" placeholder=\"scan serial\"><div class=\"hint\"></div></div>";
-  std::string meta = "station " + html_escape(info.station) + " · recipe " + html_escape(info.recipe_name);
-  if (!info.part_number.empty()) meta += " · part " + html_escape(info.part_number);
-  if (!info.serial_pattern.empty()) meta += " · serial pattern <code>" + html_escape(info.serial_pattern) + "</code>";
+  std::string meta = "station " + html::escape(info.station) + " · recipe " + html::escape(info.recipe_name);
+  if (!info.part_number.empty()) meta += " · part " + html::escape(info.part_number);
+  if (!info.serial_pattern.empty()) meta += " · serial pattern <code>" + html::escape(info.serial_pattern) + "</code>";
   return std::string("<!doctype html><html lang=\"en\"><head><meta charset=\"utf-8\">"
                      "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"
                      "<title>tumblerig panel</title><style>") +
-         kStyle + "</style></head><body data-phase=\"idle\" data-pattern=\"" + html_escape(info.serial_pattern) +
+         kStyle + "</style></head><body data-phase=\"idle\" data-pattern=\"" + html::escape(info.serial_pattern) +
          "\"><header><h1>tumblerig</h1><div class=\"meta\">" + meta +
          "</div><button id=\"fullscreen\" title=\"full size, for touch screens\"><svg width=\"14\" height=\"14\" "
          "viewBox=\"0 0 14 14\" fill=\"none\" stroke=\"currentColor\" stroke-width=\"2\"><path d=\"M1 5V1h4M9 1h4v4M13 "

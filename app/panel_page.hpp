@@ -2,16 +2,14 @@
 // The operator panel's HTML (`tumblerig serve`): one page with inline CSS and JS, and the two
 // fragments the page swaps in when a run ends (verdicts per socket, the last runs). Every piece of
 // text that comes from input (serials, DUT ids, socket labels, check messages, folder names) goes
-// through html_escape here, on the server: the page's script only sets numbers and textContent.
+// through html::escape (html/escape.hpp: the one escaping rule of every page, report.html's too),
+// on the server: the page's script only sets numbers and textContent.
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 namespace tr::app {
-
-// &, <, >, " and ' as character references: safe in element text and in quoted attributes.
-std::string html_escape(const std::string& s);
 
 struct PanelSocket {
   std::string label, device, model;

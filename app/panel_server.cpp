@@ -19,6 +19,7 @@
 
 #include "app/commands.hpp"
 #include "app/panel_page.hpp"
+#include "app/panel_yield.hpp"
 #include "app/serials.hpp"
 #include "config/input_file.hpp"
 #include "config/recipe_parser.hpp"
@@ -183,7 +184,7 @@ int cmd_serve(const Options& o) {
   // The fixture map comes from the inputs as they are now; every Start loads and checks them again,
   // as `tumblerig run` would.
   PanelInfo info;
-  std::string token;
+  std::string token, locator;
   if (o.recipe.empty()) {
     std::cerr << "serve: --recipe RECIPE is needed (the fixture map is its devices, Start runs it)\n";
     return sequencer::kExitInvalidInput;
@@ -201,6 +202,7 @@ int cmd_serve(const Options& o) {
     std::sort(info.sockets.begin(), info.sockets.end(),
               [](const PanelSocket& a, const PanelSocket& b) { return a.number < b.number; });
     token = rig.panel_token;
+    locator = store_locator(o, rig);
     if (const char* env = std::getenv("TUMBLERIG_PANEL_TOKEN"); env && *env) token = env;
   } catch (const config::ConfigError& e) {
     std::cerr << e.what() << '\n';
@@ -244,15 +246,15 @@ int cmd_serve(const Options& o) {
     return httplib::Server::HandlerResponse::Unhandled;
   });
 
-  const std::string no_yield =
-      "<p class=\"muted\" id=\"yield-missing\">This shift's yield: not in this build (the results store, issue 11 "
-      "items 3 and 5, is not merged yet).</p>";
   svr.Get("/", [&](const httplib::Request&, httplib::Response& res) {
-    res.set_content(panel_page(info, last_runs(), no_yield), "text/html; charset=utf-8");
+    res.set_content(panel_page(info, last_runs(), shift_yield_fragment(locator, info.station)), "text/html; charset=utf-8");
   });
   svr.Get("/fragment/verdicts", [&](const httplib::Request&, httplib::Response& res) {
     const auto runs = last_runs();
     res.set_content(verdicts_fragment(runs.empty() ? nullptr : &runs.front()), "text/html; charset=utf-8");
+  });
+  svr.Get("/fragment/yield", [&](const httplib::Request&, httplib::Response& res) {
+    res.set_content(shift_yield_fragment(locator, info.station), "text/html; charset=utf-8");
   });
   svr.Get("/fragment/runs", [&](const httplib::Request&, httplib::Response& res) {
     res.set_content(runs_fragment(last_runs()), "text/html; charset=utf-8");

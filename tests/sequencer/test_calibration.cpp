@@ -327,8 +327,9 @@ TEST(CalibrationChoice, OrthogonalAxesGiveTheSixParameterModel) {
     EXPECT_FALSE(c.choice.candidates[0].f);  // the simplest is compared with nothing
     ASSERT_TRUE(c.choice.candidates[1].p_value);
     six += c.model == config::CalibrationModel::bias_scale;
-    if (c.model == config::CalibrationModel::bias_scale)
+    if (c.model == config::CalibrationModel::bias_scale) {
       EXPECT_NE(c.choice.reason.find("no more than noise would"), std::string::npos) << c.choice.reason;
+    }
     // White noise, no model error: χ²/dof ≈ 1 for each candidate (here V is unknown: 0).
   }
   EXPECT_GE(six, 18);  // a 1 % test twice per fit: ≈ 2 % of fits take a larger model by chance
