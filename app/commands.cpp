@@ -1,10 +1,13 @@
 #include "app/commands.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <thread>
 
 #include <unistd.h>
 
@@ -25,6 +28,7 @@
 #include "sequencer/report_html.hpp"
 #include "sequencer/run_folder.hpp"
 #include "sequencer/screening.hpp"
+#include "sequencer/utc_time.hpp"
 #include "station/build_station.hpp"
 #include "store/db_sink.hpp"
 #include "store/queue.hpp"
@@ -208,6 +212,7 @@ std::string apply_retest_policy(const Options& o, const Inputs& in, std::map<std
     if (!d.serial.empty()) serials.push_back(d.serial);
   const auto earlier = store::earlier_tests(db.get(), serials, queue_roots(o));
   const int max = in.recipe.retest.max_attempts;
+  std::string latest;  // the latest earlier start of any of these serials
   for (auto& [id, d] : duts) {
     if (d.serial.empty()) continue;
     const auto& e = earlier.at(d.serial);
@@ -219,7 +224,13 @@ std::string apply_retest_policy(const Options& o, const Inputs& in, std::map<std
                          d.serial, d.socket_label, e.tests, max);
     d.attempt = e.tests + 1;
     d.attempt_confirmed = db != nullptr;
+    latest = std::max(latest, e.last_started_utc);
   }
+  // A DUT test is keyed by serial, station, socket and start second. A real run takes minutes, but
+  // a simulated one can end within the second it started: wait for the next second rather than
+  // give a retest the key of the test before it.
+  while (!latest.empty() && sequencer::iso8601_utc(sequencer::wall_now_seconds()) <= latest)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
   return "";
 }
 

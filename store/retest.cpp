@@ -1,5 +1,7 @@
 #include "store/retest.hpp"
 
+#include <algorithm>
+
 #include <soci/soci.h>
 
 #include "store/queue.hpp"
@@ -14,12 +16,14 @@ std::map<std::string, EarlierTests> earlier_tests(Store* store, const std::vecto
   if (store) {
     for (auto& [sn, e] : out) {
       long long tests = 0, passes = 0;
-      soci::indicator ind = soci::i_ok;
-      store->session() << "SELECT COUNT(*), SUM(CASE WHEN outcome = 'PASS' THEN 1 ELSE 0 END) FROM dut_tests"
-                          " WHERE serial = :sn",
-          soci::use(sn), soci::into(tests), soci::into(passes, ind);
+      std::string last;
+      soci::indicator ind = soci::i_ok, last_ind = soci::i_ok;
+      store->session() << "SELECT COUNT(*), SUM(CASE WHEN outcome = 'PASS' THEN 1 ELSE 0 END), MAX(started_utc)"
+                          " FROM dut_tests WHERE serial = :sn",
+          soci::use(sn), soci::into(tests), soci::into(passes, ind), soci::into(last, last_ind);
       e.tests = static_cast<int>(tests);
       e.passed = ind == soci::i_ok && passes > 0;
+      if (last_ind == soci::i_ok) e.last_started_utc = last;
     }
   }
   for (const auto& dir : pending_runs(queue_roots)) {
@@ -36,6 +40,8 @@ std::map<std::string, EarlierTests> earlier_tests(Store* store, const std::vecto
       if (it == out.end()) continue;
       ++it->second.tests;
       if (j.value("outcome", "") == "PASS") it->second.passed = true;
+      if (j.contains("started_utc") && j["started_utc"].is_string())
+        it->second.last_started_utc = std::max(it->second.last_started_utc, j["started_utc"].get<std::string>());
     }
   }
   return out;

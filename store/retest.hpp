@@ -13,6 +13,7 @@ namespace tr::store {
 struct EarlierTests {
   int tests = 0;
   bool passed = false;  // one of them was a PASS
+  std::string last_started_utc;  // the latest one's start (ISO 8601 UTC, whole seconds); "" = none
 };
 
 // `store` may be null (the store could not be reached): then only the queue under `queue_roots` counts.

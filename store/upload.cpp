@@ -152,8 +152,18 @@ UploadCounts upload_run(Store& store, const RunDocuments& docs) {
              soci::use(d_finished), soci::use(d_outcome), soci::use(d_marginal), soci::use(sha));
         n.dut_tests += execute(st);
       }
-      sql << "SELECT id FROM dut_tests WHERE serial = :sn AND station = :st AND socket_number = :sk AND started_utc = :t0",
-          soci::use(serial), soci::use(station), soci::use(socket_number), soci::use(d_started), soci::into(dut_test_id);
+      std::string stored_sha;
+      sql << "SELECT id, record_sha256 FROM dut_tests WHERE serial = :sn AND station = :st AND socket_number = :sk"
+             " AND started_utc = :t0",
+          soci::use(serial), soci::use(station), soci::use(socket_number), soci::use(d_started), soci::into(dut_test_id),
+          soci::into(stored_sha);
+      // The unique key names one physical test. A row under it from another record is another test
+      // (two starts in one second, possible only on a simulated rig): never merge into it nor drop
+      // this one silently; the whole run stays queued with the reason.
+      if (stored_sha != sha)
+        throw StoreError("store: " + doc.file + ": a different DUT test of serial " + serial + " at station " + station +
+                         ", socket " + std::to_string(socket_number) + ", started " + d_started +
+                         " is already stored (the key serial, station, socket, start); this run was not uploaded");
 
       for (const json& c : d.at("checks")) {
         m_name = str(c, "name");

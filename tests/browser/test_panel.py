@@ -185,7 +185,7 @@ class PanelInTheBrowser(unittest.TestCase):
             link = d.find_element(By.CSS_SELECTOR, "#runs tr.run a")
             self.assertIn("/runs/" + os.path.basename(folder) + "/", link.get_attribute("href"))
             hrefs = [a.get_attribute("href") for a in d.find_elements(By.CSS_SELECTOR, "#runs tr.run a")]
-            self.assertIn(self.url + "runs/" + os.path.basename(folder) + "/report.html", hrefs)
+            self.assertIn(panel.url + "runs/" + os.path.basename(folder) + "/report.html", hrefs)
             # This shift's yield, from the results store the run wrote (./tumblerig.db beside runs/),
             # equals `tumblerig yield` for this station since midnight UTC.
             self.wait(lambda: d.find_elements(By.ID, "yield-table"), 10)
@@ -198,7 +198,8 @@ class PanelInTheBrowser(unittest.TestCase):
                 self.assertEqual(int(cell[k].text), cli[k], k)
             self.assertEqual((cli["tested"], cli["failed"]), (8, 1))
             self.assertAlmostEqual(float(cell["fpy"].get_attribute("data-v")), cli["fpy"], places=12)
-            self.assertIn("stuck_z", d.find_element(By.ID, "yield").text)
+            top = ", ".join("%s (%d)" % (p["check"], p["count"]) for p in cli["pareto"][:3])
+            self.assertIn("Failing most: " + top, d.find_element(By.ID, "yield").text)
             d.set_window_size(1400, 1500)  # the whole page: verdicts with their failing checks
             d.execute_script("window.scrollTo(0, 0);")
             d.save_screenshot(os.path.join(self.shots, "panel-verdicts.png"))

@@ -53,7 +53,7 @@ def run_screening(tumblerig, src, tmp):
     json.dump(rig, open(rig_path, "w"))
     out = os.path.join(tmp, "run")
     r = subprocess.run([tumblerig, "run", recipe, "--rig", rig_path, "--out", out, "-q",
-                        "--serial", "mpu=SN-0001", "--serial", "lsm=SN-0002",
+                        "--serial", "mpu=SN-0001", "--serial", "lsm=SN-0002", "--db", os.path.join(tmp, "line.db"),
                         "--operator", INJECT_OPERATOR, "--lot", INJECT_LOT],
                        capture_output=True, text=True, stdin=subprocess.DEVNULL, timeout=600)
     check(r.returncode == 1, f"run exits 1 (a DUT failed): {r.returncode} {r.stdout} {r.stderr}")

@@ -190,7 +190,7 @@ TEST(RecipeParser, UnknownKeysAtEveryLevelWithDidYouMean) {
   EXPECT_EQ(issues, (std::vector<PointerMessage>{
                         {"/colour", "unknown key; expected one of \"$schema\", \"name\", \"devices\", \"gravity_mps2\", "
         "\"gravity_u_mps2\", \"site\", "
-                                    "\"segments\", \"capture\", \"limits\", \"calibration\", \"spec\", \"offset_stops\" or \"dut\""},
+                                    "\"segments\", \"capture\", \"limits\", \"calibration\", \"spec\", \"offset_stops\", \"dut\" or \"retest\""},
                         {"/gravity", "unknown key; did you mean \"gravity_mps2\"?"},
                         {"/segments/0/axs", "unknown key; did you mean \"axis\"?"},
                         {"/limits/g_norm_std_max", "unknown key; did you mean \"g_norm_std_max_mps2\"?"},

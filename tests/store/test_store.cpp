@@ -205,6 +205,31 @@ TEST_P(StoreUpload, AFailureMidRunLeavesNoRowAtAll) {
   EXPECT_EQ(tr::store::upload_run(*store_, synthetic_run(3)).dut_tests, 3);
 }
 
+// Another run (another folder) whose DUT test has the same key but other content is another test:
+// refused whole and loudly (the run stays queued), never merged into the stored one nor dropped.
+TEST_P(StoreUpload, ADifferentTestUnderAStoredKeyIsRefusedNotMergedOrDropped) {
+  ASSERT_EQ(tr::store::upload_run(*store_, synthetic_run(3)).dut_tests, 3);
+  auto other = synthetic_run(3);
+  other.folder = "20261212-100000-eol-2";
+  json d = json::parse(other.duts[0].bytes);
+  d["outcome"] = "FAIL";
+  other.duts[0].bytes = d.dump(2);
+  try {
+    tr::store::upload_run(*store_, other);
+    ADD_FAILURE() << "a different DUT test under a stored key was accepted";
+  } catch (const StoreError& e) {
+    EXPECT_NE(std::string(e.what()).find("a different DUT test of serial SN1 at station st-A, socket 1, started "
+                                         "2026-12-12T10:00:00Z is already stored"),
+              std::string::npos) << e.what();
+  }
+  EXPECT_EQ(count(store_->session(), "runs"), 1);
+  EXPECT_EQ(count(store_->session(), "dut_tests"), 3);
+  EXPECT_EQ(count(store_->session(), "measurements"), 6);
+  long long fails = 0;
+  store_->session() << "SELECT COUNT(*) FROM dut_tests WHERE outcome = 'FAIL'", soci::into(fails);
+  EXPECT_EQ(fails, 1);  // SN2 only: the stored SN1 is untouched
+}
+
 TEST_P(StoreUpload, ReopeningAMigratedStoreKeepsItsRows) {
   tr::store::upload_run(*store_, synthetic_run(2));
   store_.reset();
