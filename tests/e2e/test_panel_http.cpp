@@ -118,8 +118,8 @@ TEST(Panel, EveryRequestWithoutTheTokenGets401) {
   start_panel(p, dir, {"--recipe", recipe_with_samples(dir, 20)}, "127.0.0.2", 3,
               {std::string("TUMBLERIG_PANEL_TOKEN=") + kToken});
   auto c = p.client();
-  for (const char* path : {"/", "/api/state", "/events", "/fragment/runs", "/fragment/verdicts", "/runs/x/report.json",
-                           "/nothing"}) {
+  for (const char* path : {"/", "/api/state", "/events", "/fragment/runs", "/fragment/verdicts", "/fragment/yield",
+                           "/runs/x/report.json", "/nothing"}) {
     auto r = c.Get(path);
     ASSERT_TRUE(r) << path;
     EXPECT_EQ(r->status, 401) << path;
@@ -147,6 +147,28 @@ TEST(Panel, EveryRequestWithoutTheTokenGets401) {
   auto by_bearer = c.Get("/fragment/runs", {{"Authorization", std::string("Bearer ") + kToken}});
   ASSERT_TRUE(by_bearer);
   EXPECT_EQ(by_bearer->status, 200);
+}
+
+// The token from the rig config's panel_token (no environment): the same 401 without it, 200 with it.
+TEST(Panel, TheRigConfigsTokenGuardsEveryRequest) {
+  const auto dir = e2e::fresh_dir("panel-rigtoken");
+  const auto rig = dir / "rig.json";
+  std::ofstream(rig) << nlohmann::json{{"kind", "sim"}, {"station", "st-token"}, {"panel_token", kToken}}.dump();
+  Panel p;
+  start_panel(p, dir, {"--recipe", recipe_with_samples(dir, 20), "--rig", rig.string()}, "127.0.0.2", 7);
+  auto c = p.client();
+  for (const char* path : {"/", "/api/state", "/fragment/yield"}) {
+    auto r = c.Get(path);
+    ASSERT_TRUE(r) << path;
+    EXPECT_EQ(r->status, 401) << path;
+    auto ok = c.Get(path, {{"Authorization", std::string("Bearer ") + kToken}});
+    ASSERT_TRUE(ok) << path;
+    EXPECT_EQ(ok->status, 200) << path;
+  }
+  auto page = c.Get("/", {{"Authorization", std::string("Bearer ") + kToken}});
+  ASSERT_TRUE(page);
+  EXPECT_NE(page->body.find("station st-token"), std::string::npos);
+  EXPECT_NE(page->body.find("No results stored yet"), std::string::npos);  // the shift's yield, before any run
 }
 
 // A long run (20000 samples per stop): a second Start is 409 and makes no folder; Stop ends the run
