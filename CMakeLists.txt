@@ -35,6 +35,14 @@ if(TUMBLERIG_SANITIZE)
     add_compile_options(-Wno-maybe-uninitialized)
   endif()
   add_link_options(-fsanitize=${TUMBLERIG_SANITIZE})
+  # UBSan's vptr check needs the typeinfo of every polymorphic class it meets. Debian's
+  # libsoci_core.so does not export that of its statement internals (ref_counted_statement,
+  # ref_counted_prepare_info), so the link of anything using the results store fails with it on.
+  # Every other UBSan check stays.
+  if(TUMBLERIG_SANITIZE MATCHES "undefined")
+    add_compile_options(-fno-sanitize=vptr)
+    add_link_options(-fno-sanitize=vptr)
+  endif()
 endif()
 # libFuzzer build (scripts/fuzz.sh, clang only): the libraries instrumented for coverage, ASan and
 # UBSan; only the fuzz targets (tests/fuzz) and what they link are built.
