@@ -90,8 +90,11 @@ std::string svg(const Plot& p) {
     ey.add(l.y - l.half_width);
     ey.add(l.y + l.half_width);
   }
-  auto [x0, x1] = p.x_range ? *p.x_range : (ex.empty() ? std::pair{0.0, 1.0} : padded(ex.lo, ex.hi));
-  auto [y0, y1] = p.y_range ? *p.y_range : (ey.empty() ? std::pair{0.0, 1.0} : padded(ey.lo, ey.hi));
+  // Plain variables, not structured bindings: clang 14 (the fuzz build's) cannot capture those in
+  // the lambdas below.
+  double x0, x1, y0, y1;
+  std::tie(x0, x1) = p.x_range ? *p.x_range : (ex.empty() ? std::pair{0.0, 1.0} : padded(ex.lo, ex.hi));
+  std::tie(y0, y1) = p.y_range ? *p.y_range : (ey.empty() ? std::pair{0.0, 1.0} : padded(ey.lo, ey.hi));
   if (!(x1 > x0)) std::tie(x0, x1) = padded(x0, x0);
   if (!(y1 > y0)) std::tie(y0, y1) = padded(y0, y0);
 
