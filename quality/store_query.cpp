@@ -81,9 +81,9 @@ int64_t count_dut_tests(soci::session& sql) {
 
 namespace {
 
-std::vector<std::string> strings(soci::session& sql, const std::string& query, std::string* bound) {
+std::vector<std::string> strings(soci::session& sql, const std::string& query) {
   std::vector<std::string> out;
-  soci::rowset<std::string> rs = bound ? (sql.prepare << query, soci::use(*bound)) : (sql.prepare << query);
+  soci::rowset<std::string> rs = (sql.prepare << query);
   for (const auto& s : rs) out.push_back(s);
   return out;
 }
@@ -91,12 +91,24 @@ std::vector<std::string> strings(soci::session& sql, const std::string& query, s
 }  // namespace
 
 std::vector<std::string> check_names(soci::session& sql) {
-  return strings(sql, "SELECT DISTINCT check_name FROM measurements ORDER BY check_name", nullptr);
+  return strings(sql, "SELECT DISTINCT check_name FROM measurements ORDER BY check_name");
 }
 
 std::vector<std::string> check_segments(soci::session& sql, const std::string& check) {
-  std::string c = check;
-  return strings(sql, "SELECT DISTINCT segment FROM measurements WHERE check_name = :c ORDER BY segment", &c);
+  // A check has one to four segments among 100 000 rows: a loose index scan that steps from one
+  // segment to the next through the (check_name, segment) index, one probe per segment, instead
+  // of DISTINCT over every row of the check. The same SQL on SQLite and PostgreSQL.
+  soci::rowset<std::string> rs =
+      (sql.prepare << "WITH RECURSIVE s(seg) AS ("
+                      " SELECT MIN(segment) FROM measurements WHERE check_name = :c1"
+                      " UNION ALL"
+                      " SELECT (SELECT MIN(segment) FROM measurements WHERE check_name = :c2 AND segment > s.seg)"
+                      " FROM s WHERE s.seg IS NOT NULL)"
+                      " SELECT seg FROM s WHERE seg IS NOT NULL",
+       soci::use(check, "c1"), soci::use(check, "c2"));
+  std::vector<std::string> out;
+  for (const auto& s : rs) out.push_back(s);
+  return out;
 }
 
 SpcSeries fetch_spc_series(soci::session& sql, const std::string& check, const std::string& segment, int64_t last,

@@ -66,10 +66,23 @@ std::vector<std::string> schema_v1(Backend backend) {
   };
 }
 
+// Migration 2: indexes that keep `tumblerig spc` under a second on PostgreSQL at 100 000 DUT tests
+// (README "Results store: speed"). Migration 1's (check_name, dut_test_id) index finds a check's
+// rows, but the segment and the NULL test then need the row itself: a heap visit per DUT test,
+// 0.7 s each on PostgreSQL. With the segment in the index a check's segments are read from the
+// index alone, and the partial index holds only the rare measurements without a value.
+std::vector<std::string> schema_v2() {
+  return {
+      "CREATE INDEX measurements_check_segment ON measurements (check_name, segment, dut_test_id)",
+      "CREATE INDEX measurements_no_value ON measurements (check_name, segment, dut_test_id) WHERE value IS NULL",
+  };
+}
+
 }  // namespace
 
 std::vector<Migration> migrations(Backend backend) {
-  return {{1, "runs, dut_tests, measurements, stops (issue 11)", schema_v1(backend)}};
+  return {{1, "runs, dut_tests, measurements, stops (issue 11)", schema_v1(backend)},
+          {2, "measurement indexes for spc: (check, segment) and the values that are NULL", schema_v2()}};
 }
 
 }  // namespace tr::store

@@ -35,7 +35,7 @@ Locator parse_locator(std::string_view text);
 std::string redacted(const Locator& loc);
 
 // The schema this build writes and reads (migration 1 = the agreed schema).
-inline constexpr int kSchemaVersion = 1;
+inline constexpr int kSchemaVersion = 2;
 
 class Store {
  public:

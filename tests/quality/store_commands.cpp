@@ -353,10 +353,10 @@ TEST_P(QualityCommands, ClearExitTwoErrors) {
   EXPECT_NE(r.out.find("bias_x, noise_density, scale_z"), std::string::npos) << r.out;
   r = tumblerig("spc bias_x" + db, true);  // measured on Z and Y
   EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("--segment"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("measured on segments Y, Z: choose one with --segment"), std::string::npos) << r.out;
   r = tumblerig("spc bias_x --segment X" + db, true);
   EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("no segment 'X'"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("no segment 'X'; its segments: Y, Z"), std::string::npos) << r.out;
   r = tumblerig("yield --since yesterday" + db, true);
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("--since 'yesterday'"), std::string::npos) << r.out;

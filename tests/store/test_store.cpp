@@ -1,10 +1,13 @@
 // Opening a store: the locator's backend, migrations from an empty database, re-opening it.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <soci/soci.h>
 
+#include "quality/store_query.hpp"
+#include "store/migrations.hpp"
 #include "store/store.hpp"
 
 namespace fs = std::filesystem;
@@ -51,27 +54,29 @@ TEST(StoreMigrations, AnEmptySqliteFileGetsTheSchemaAndReopeningAddsNothing) {
   const fs::path db = scratch("migrate with space.db");
   {
     auto s = Store::open(db.string());
-    EXPECT_EQ(s->schema_version(), 1);
-    EXPECT_EQ(count(s->session(), "schema_migrations"), 1);
+    EXPECT_EQ(s->schema_version(), tr::store::kSchemaVersion);
+    EXPECT_EQ(count(s->session(), "schema_migrations"), tr::store::kSchemaVersion);
     for (const char* t : {"runs", "dut_tests", "measurements", "stops"}) EXPECT_EQ(count(s->session(), t), 0) << t;
   }
   ASSERT_TRUE(fs::exists(db));
   auto again = Store::open(db.string());
-  EXPECT_EQ(again->schema_version(), 1);
-  EXPECT_EQ(count(again->session(), "schema_migrations"), 1);
+  EXPECT_EQ(again->schema_version(), tr::store::kSchemaVersion);
+  EXPECT_EQ(count(again->session(), "schema_migrations"), tr::store::kSchemaVersion);
 }
 
 TEST(StoreMigrations, ANewerSchemaIsRefused) {
   const fs::path db = scratch("newer.db");
   {
     auto s = Store::open(db.string());
-    s->session() << "INSERT INTO schema_migrations (version, applied_utc) VALUES (2, '2030-01-01T00:00:00Z')";
+    s->session() << "INSERT INTO schema_migrations (version, applied_utc) VALUES (:v, '2030-01-01T00:00:00Z')",
+        soci::use(tr::store::kSchemaVersion + 1);
   }
   try {
     Store::open(db.string());
     FAIL() << "opened a schema newer than this build's";
   } catch (const StoreError& e) {
-    EXPECT_NE(std::string(e.what()).find("schema version 2 is newer"), std::string::npos) << e.what();
+    const std::string newer = "schema version " + std::to_string(tr::store::kSchemaVersion + 1) + " is newer";
+    EXPECT_NE(std::string(e.what()).find(newer), std::string::npos) << e.what();
   }
 }
 
@@ -234,9 +239,49 @@ TEST_P(StoreUpload, ReopeningAMigratedStoreKeepsItsRows) {
   tr::store::upload_run(*store_, synthetic_run(2));
   store_.reset();
   auto s = Store::open(locator_);
-  EXPECT_EQ(s->schema_version(), 1);
-  EXPECT_EQ(count(s->session(), "schema_migrations"), 1);
+  EXPECT_EQ(s->schema_version(), tr::store::kSchemaVersion);
+  EXPECT_EQ(count(s->session(), "schema_migrations"), tr::store::kSchemaVersion);
   EXPECT_EQ(count(s->session(), "dut_tests"), 2);
+}
+
+// A store that a station running the first release made (migration 1 only, with rows in it) is
+// brought to this build's version when opened: migration 2's indexes appear, the rows stay, and
+// the queries that use them answer as before.
+TEST_P(StoreUpload, AStoreOfTheFirstReleaseIsMigratedAndKeepsItsRows) {
+  for (const char* t : {"stops", "measurements", "dut_tests", "runs", "schema_migrations"})  // SQLite: one at a time
+    store_->session() << std::string("DROP TABLE ") + t;
+  const Backend backend = store_->backend();
+  {
+    soci::session& sql = store_->session();
+    sql << "CREATE TABLE schema_migrations (version INTEGER PRIMARY KEY, applied_utc TEXT NOT NULL)";
+    const auto all = tr::store::migrations(backend);
+    ASSERT_GE(all.size(), 2u);
+    ASSERT_EQ(all.front().version, 1);
+    for (const auto& stmt : all.front().statements) sql << stmt;
+    sql << "INSERT INTO schema_migrations (version, applied_utc) VALUES (1, '2026-12-01T00:00:00Z')";
+  }
+  tr::store::upload_run(*store_, synthetic_run(3));
+  store_.reset();
+  auto s = Store::open(locator_);
+  EXPECT_EQ(s->schema_version(), tr::store::kSchemaVersion);
+  EXPECT_EQ(count(s->session(), "schema_migrations"), tr::store::kSchemaVersion);
+  EXPECT_EQ(count(s->session(), "dut_tests"), 3);
+  EXPECT_EQ(count(s->session(), "measurements"), 6);
+  long long indexes = 0;
+  s->session() << (backend == Backend::sqlite
+                       ? "SELECT COUNT(*) FROM sqlite_master WHERE type = 'index' AND name IN "
+                         "('measurements_check_segment', 'measurements_no_value')"
+                       : "SELECT COUNT(*) FROM pg_indexes WHERE indexname IN "
+                         "('measurements_check_segment', 'measurements_no_value')"),
+      soci::into(indexes);
+  EXPECT_EQ(indexes, 2);
+  EXPECT_EQ(tr::quality::check_segments(s->session(), "g_norm_std"), std::vector<std::string>{"Z"});
+  EXPECT_EQ(tr::quality::check_segments(s->session(), "bias_x"), std::vector<std::string>{""});
+  EXPECT_TRUE(tr::quality::check_segments(s->session(), "no_such_check").empty());
+  // A second open finds nothing to do.
+  s.reset();
+  auto again = Store::open(locator_);
+  EXPECT_EQ(count(again->session(), "schema_migrations"), tr::store::kSchemaVersion);
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, StoreUpload, ::testing::Values("sqlite", "postgresql"));

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "store/store.hpp"
 #include "tests/pg/pg_cluster.hpp"
 #include "tests/quality/yield_sql.hpp"
 
@@ -121,7 +122,7 @@ TEST(LineOfStations, TwoStationsAtOnceIntoOnePostgresqlDatabase) {
             2 * runs * 8);
   EXPECT_EQ(pg_count(pg, uri, "SELECT COUNT(*) FROM measurements"), document_measurements(dir));
   EXPECT_EQ(pg_count(pg, uri, "SELECT COUNT(*) FROM dut_tests t JOIN runs r ON r.id = t.run_id WHERE r.station <> t.station"), 0);
-  EXPECT_EQ(pg_count(pg, uri, "SELECT COUNT(*) FROM schema_migrations"), 1);
+  EXPECT_EQ(pg_count(pg, uri, "SELECT COUNT(*) FROM schema_migrations"), tr::store::kSchemaVersion);
   // What the line reads: `tumblerig yield` over both stations' rows agrees with plain SQL.
   const auto rows = psql_rows(pg, uri);
   const json all = yield_json(uri, "");
