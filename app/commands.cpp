@@ -238,16 +238,20 @@ std::string apply_retest_policy(const Options& o, const Inputs& in, std::map<std
 
 std::string store_locator(const Options& o, const config::RigConfig& rig) { return o.db.empty() ? rig.store.db : o.db; }
 
-int cmd_db_sync(const Options& o) {
-  std::string loc = o.db;
-  if (loc.empty()) {
-    try {
-      loc = (o.rig.empty() ? config::default_sim_rig() : config::load_rig_config(o.rig)).store.db;
-    } catch (const config::ConfigError& e) {
-      std::cerr << e.what() << '\n';
-      return kExitInvalidInput;
-    }
+std::optional<std::string> store_locator(const Options& o) {
+  if (!o.db.empty()) return o.db;
+  try {
+    return (o.rig.empty() ? config::default_sim_rig() : config::load_rig_config(o.rig)).store.db;
+  } catch (const config::ConfigError& e) {
+    std::cerr << e.what() << '\n';
+    return std::nullopt;
   }
+}
+
+int cmd_db_sync(const Options& o) {
+  const auto located = store_locator(o);
+  if (!located) return kExitInvalidInput;
+  const std::string loc = *located;
   const std::vector<std::string> roots = o.sync_dirs.empty() ? std::vector<std::string>{"runs"} : o.sync_dirs;
   std::unique_ptr<store::Store> db;
   try {

@@ -65,6 +65,10 @@ int cmd_run(const Options& o);
 int cmd_serve(const Options& o);
 // The results store a run writes to: --db, else the rig config's store.db.
 std::string store_locator(const Options& o, const config::RigConfig& rig);  // app/panel_server.cpp
+// The same for the commands that only read or sync the store (db sync, yield, spc): --db, else the
+// store.db of --rig's config, else the built-in sim rig's (./tumblerig.db). nullopt, with the
+// config's error printed, when --rig cannot be loaded.
+std::optional<std::string> store_locator(const Options& o);
 int cmd_validate(const Options& o);
 int cmd_analyze(const Options& o);
 int cmd_probe(const Options& o);

@@ -8,8 +8,9 @@
 //   tumblerig design RECIPE [--u-fraction F] [--cross-u-fraction F] [--noise-u-fraction F]
 //                           [--nack-escape P] [--out FILE] [--name NAME] [--parts N]
 //   tumblerig db sync [DIR...] [--db LOC] [--rig RIG]
-//   tumblerig yield [--since T] [--station S] [--model M] [--lot L] [--db LOC] [--json]
-//   tumblerig spc CHECK [--segment S] [--last N] [--since T] [--station S] [--model M] [--lot L] [--db LOC] [--json]
+//   tumblerig yield [--since T] [--station S] [--model M] [--lot L] [--db LOC | --rig RIG] [--json]
+//   tumblerig spc CHECK [--segment S] [--last N] [--since T] [--station S] [--model M] [--lot L]
+//                 [--db LOC | --rig RIG] [--json]
 //   tumblerig probe [--rig RIG] [--recipe RECIPE] | home --rig RIG | jog --rig RIG --axis NAME --deg D
 // Exit codes: sequencer/exit_codes.hpp.
 #include <CLI/CLI.hpp>
@@ -122,7 +123,8 @@ int main(int argc, char** argv) {
   db_sync->add_option("--rig", o.rig, "Rig config JSON whose store.db to use");
   // yield and spc read the results store; both take the same filters.
   const auto store_filters = [&o](CLI::App* c) {
-    c->add_option("--db", o.db, "Results store: a SQLite file or a postgresql:// URI (default ./tumblerig.db)");
+    c->add_option("--db", o.db, "Results store: a SQLite file or a postgresql:// URI (default: the rig config's store.db)");
+    c->add_option("--rig", o.rig, "Rig config JSON whose store.db to read (default: the built-in sim rig's, ./tumblerig.db)");
     c->add_option("--since", o.since, "Only DUT tests started at or after this UTC time (YYYY-MM-DD or YYYY-MM-DDTHH:MM:SSZ)");
     c->add_option("--station", o.station, "Only this station's DUT tests");
     c->add_option("--model", o.model, "Only this device model's DUT tests (mpu9250, lsm9ds1)");

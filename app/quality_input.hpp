@@ -10,9 +10,6 @@
 
 namespace tr::app {
 
-// The default store when --db is not given (issue 11: SQLite, ./tumblerig.db).
-inline constexpr const char* kDefaultStore = "tumblerig.db";
-
 // The store at `locator`, or null after printing one line to stderr and setting `exit_code`:
 // a SQLite file that does not exist is invalid input (2) rather than a new empty store created
 // by a read; a database that cannot be reached is an error (3).

@@ -33,7 +33,9 @@ int cmd_spc(const Options& o) {
     return sequencer::kExitInvalidInput;
   }
   int code = sequencer::kExitPass;
-  auto store = open_store_to_read(o.db.empty() ? kDefaultStore : o.db, code);
+  const auto locator = store_locator(o);
+  if (!locator) return sequencer::kExitInvalidInput;
+  auto store = open_store_to_read(*locator, code);
   if (!store) return code;
   const std::string where = store::redacted(store->locator());
   try {

@@ -18,7 +18,9 @@ int cmd_yield(const Options& o) {
   quality::Filters f;
   if (!quality_filters(o, f)) return sequencer::kExitInvalidInput;
   int code = sequencer::kExitPass;
-  auto store = open_store_to_read(o.db.empty() ? kDefaultStore : o.db, code);
+  const auto locator = store_locator(o);
+  if (!locator) return sequencer::kExitInvalidInput;
+  auto store = open_store_to_read(*locator, code);
   if (!store) return code;
   try {
     const auto rows = quality::fetch_yield_rows(store->session(), f);

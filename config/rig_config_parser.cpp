@@ -221,6 +221,10 @@ RigConfig parse_rig_config(const json& j, const std::string& source) {
     rig.flip = parse_axis(*v, "/flip", issues, "flip", is_linux);
   if (const json* v = top.get("buses")) parse_buses(*v, "/buses", issues, rig);
   if (const json* v = top.get("sockets")) rig.sockets = parse_sockets(*v, "/sockets", issues);
+  if (const json* v = top.get("store")) {
+    ObjectReader r(*v, "/store", issues, store_table().keys());
+    read_fields(r, store_table(), &rig.store);
+  }
   check_distinct_lines(rig, issues);
   if (!is_linux) {
     rig.sim.devices_from_recipe = !top.get("devices");

@@ -350,7 +350,7 @@ const Table& rig_table() {
 
 const Table& store_table() {
   static const Table t{
-      "store", "Where the station's results go (issue 11): the database `tumblerig run` and `db sync` write.",
+      "store", "Where the station's results go (issue 11): the database `tumblerig run` and `db sync` write and `yield` and `spc` read.",
       {
           field(&StoreConfig::db,
                 {.key = "db", .type = Type::string, .min_length = 1,

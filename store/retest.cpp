@@ -9,6 +9,26 @@
 
 namespace tr::store {
 
+namespace {
+
+// The store holds this DUT record's test: its key (serial, station, socket number, start) is there.
+bool already_stored(Store& store, const nlohmann::json& rec) {
+  const auto* socket = rec.contains("socket") && rec["socket"].is_object() ? &rec["socket"] : nullptr;
+  if (!rec.contains("station") || !rec["station"].is_string() || !rec.contains("started_utc") ||
+      !rec["started_utc"].is_string() || !socket || !socket->contains("number") || !(*socket)["number"].is_number_integer())
+    return false;
+  const std::string serial = rec["serial"].get<std::string>(), station = rec["station"].get<std::string>(),
+                    started = rec["started_utc"].get<std::string>();
+  const int number = (*socket)["number"].get<int>();
+  long long n = 0;
+  store.session() << "SELECT COUNT(*) FROM dut_tests WHERE serial = :sn AND station = :st AND socket_number = :n"
+                     " AND started_utc = :t",
+      soci::use(serial), soci::use(station), soci::use(number), soci::use(started), soci::into(n);
+  return n > 0;
+}
+
+}  // namespace
+
 std::map<std::string, EarlierTests> earlier_tests(Store* store, const std::vector<std::string>& serials,
                                                   const std::vector<std::string>& queue_roots) {
   std::map<std::string, EarlierTests> out;
@@ -38,6 +58,9 @@ std::map<std::string, EarlierTests> earlier_tests(Store* store, const std::vecto
       if (j.is_discarded() || !j.contains("serial") || !j["serial"].is_string()) continue;
       const auto it = out.find(j["serial"].get<std::string>());
       if (it == out.end()) continue;
+      // A station that stopped between the upload's commit and the marker's removal leaves a run
+      // that is queued and stored at once: counted once, from the store.
+      if (store && already_stored(*store, j)) continue;
       ++it->second.tests;
       if (j.value("outcome", "") == "PASS") it->second.passed = true;
       if (j.contains("started_utc") && j["started_utc"].is_string())

@@ -1,7 +1,9 @@
 #pragma once
 // The retest policy's question (issue 11 item 4), asked before anything moves: how often has each
 // serial been tested, and has it passed? Counted from the store's dut_tests and from the station's
-// queue (runs not uploaded yet are tests too), so a queued pass still blocks a second test.
+// queue (runs not uploaded yet are tests too), so a queued pass still blocks a second test. A queued
+// test the store already holds (the upload committed, the station stopped before clearing the
+// marker) counts once.
 #include <map>
 #include <string>
 #include <vector>

@@ -36,6 +36,20 @@ TEST(Sockets, ParsedAndMappedByBusAndAddress) {
   EXPECT_NO_THROW(check_rig_against_recipe(rig, r));
 }
 
+// The rig config's store.db is the station's results store (run, db sync, yield, spc). It was once
+// accepted by the schema and the parser's key list but never read, so every station wrote to
+// ./tumblerig.db whatever its config said.
+TEST(StoreConfig, TheRigConfigsDbIsRead) {
+  EXPECT_EQ(default_sim_rig().store.db, "./tumblerig.db");
+  EXPECT_EQ(parse_rig_config(json::parse(R"({"kind": "sim"})"), "s.json").store.db, "./tumblerig.db");
+  EXPECT_EQ(parse_rig_config(json::parse(R"({"kind": "sim", "store": {"db": "/var/lib/tumblerig/st1.db"}})"), "s.json")
+                .store.db,
+            "/var/lib/tumblerig/st1.db");
+  EXPECT_EQ(parse_rig_config(json::parse(R"({"kind": "sim", "store": {}})"), "s.json").store.db, "./tumblerig.db");
+  EXPECT_EQ(issues_of([] { parse_rig_config(json::parse(R"({"kind": "sim", "store": "line.db"})"), "s.json"); }),
+            (std::vector<PointerMessage>{{"/store", "expected an object, found \"line.db\""}}));
+}
+
 TEST(Sockets, WithoutThemEachDeviceIsItsOwnSocket) {
   const Recipe r = eol_recipe();
   const RigConfig rig = default_sim_rig();

@@ -106,6 +106,73 @@ TEST(RetestPolicy, AttemptsCountUpARetestNeedsTheFlagAndMaxAttemptsRefuses) {
   EXPECT_EQ(sql_count(db, "SELECT COUNT(*) FROM dut_tests"), 24);
 }
 
+// A station stopped after the upload committed and before it removed the marker: the run is queued
+// and stored at once. Its test counts once for the next attempt number, not twice.
+TEST(RetestPolicy, ATestThatIsQueuedAndStoredAtOnceCountsOnce) {
+  const auto dir = e2e::fresh_dir("retest_crash");
+  const fs::path db = dir / "line.db";
+  const auto run = [&](const std::string& name) {
+    return e2e::run_cli("run -q " + q(kRecipe) + " --out " + q((dir / name).string()) + " --db " + q(db.string()) +
+                        serials("SN-C") + " --retest </dev/null");
+  };
+  ASSERT_EQ(run("b1").code, 0);
+  ASSERT_EQ(sql_count(db, "SELECT COUNT(*) FROM dut_tests WHERE serial = 'SN-C1'"), 1);
+  std::ofstream(dir / "b1" / "store.pending") << "{}\n";  // what the stop between commit and removal leaves
+  const auto r = run("b2");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const json rep = e2e::read_json(dir / "b2" / "report.json");
+  for (const auto& f : rep.at("dut_records")) {
+    const json rec = e2e::read_json(dir / "b2" / f.get<std::string>());
+    EXPECT_EQ(rec.at("attempt"), 2) << f;
+  }
+  EXPECT_EQ(sql_count(db, "SELECT COUNT(*) FROM dut_tests WHERE serial = 'SN-C1' AND attempt = 2"), 1);
+  // db sync then clears b1's marker and inserts nothing.
+  const auto sync = e2e::run_cli("db sync " + q(dir.string()) + " --db " + q(db.string()));
+  ASSERT_EQ(sync.code, 0) << sync.out;
+  EXPECT_NE(sync.out.find("(0 runs, 0 DUT tests, 0 measurements, 0 stops inserted)"), std::string::npos) << sync.out;
+  EXPECT_FALSE(fs::exists(dir / "b1" / "store.pending"));
+}
+
+// yield, spc and db sync find a station's store through its rig config, as run does.
+TEST(ResultsStore, YieldSpcAndDbSyncUseTheRigConfigsStore) {
+  const auto dir = e2e::fresh_dir("store_rig");
+  const fs::path db = dir / "station.db";
+  json rig = e2e::read_json(e2e::fixture("rigs/paper_sim.json"));
+  rig.erase("$schema");
+  rig["station"] = "st-rig";
+  rig["store"] = {{"db", db.string()}};
+  const fs::path rig_file = dir / "rig.json";
+  std::ofstream(rig_file) << rig.dump(2);
+  const std::string recipe = e2e::fixture("recipes/paper_procedure.json");
+  auto r = e2e::run_cli("run -q " + q(recipe) + " --rig " + q(rig_file.string()) + " --out " +
+                        q((dir / "r1").string()) + " --serial mpu=SN-RIGCFG-M1 --serial lsm=SN-RIGCFG-L1 </dev/null");
+  ASSERT_EQ(r.code, 0) << r.out;
+  ASSERT_EQ(sql_count(db, "SELECT COUNT(*) FROM dut_tests"), 2);
+  r = e2e::run_cli("yield --json --rig " + q(rig_file.string()), true);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const json y = json::parse(r.out);
+  EXPECT_EQ(y.at("tests"), 2);
+  EXPECT_EQ(y.at("tested"), 2);
+  EXPECT_EQ(y.at("per_station").size(), 1u);
+  EXPECT_NE(y.at("per_station").dump().find("st-rig"), std::string::npos) << y.dump();
+  r = e2e::run_cli("spc bias_x --json --rig " + q(rig_file.string()), true);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(json::parse(r.out).at("n"), 2);
+  // --db still wins over the rig config: an empty folder's store does not exist.
+  r = e2e::run_cli("yield --rig " + q(rig_file.string()) + " --db " + q((dir / "none.db").string()));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("no results store at " + (dir / "none.db").string()), std::string::npos) << r.out;
+  // A rig config that cannot be read is exit 2 naming it.
+  r = e2e::run_cli("spc bias_x --rig " + q((dir / "missing.json").string()));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("missing.json"), std::string::npos) << r.out;
+  // db sync: a queued run goes into the rig config's store.
+  std::ofstream(dir / "r1" / "store.pending") << "{}\n";
+  r = e2e::run_cli("db sync " + q(dir.string()) + " --rig " + q(rig_file.string()));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("into " + db.string()), std::string::npos) << r.out;
+}
+
 TEST(StoreAndForward, AnUnreachableStoreQueuesTheRunAndDbSyncUploadsItOnce) {
   const auto dir = e2e::fresh_dir("store_forward");
   const std::string down = (dir / "no-such-folder" / "line.db").string();  // cannot be opened
